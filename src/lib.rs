@@ -26,6 +26,7 @@ pub mod modes;
 pub mod pipeline;
 pub mod report;
 pub mod stability;
+pub mod sweep;
 pub mod trim;
 pub mod units;
 

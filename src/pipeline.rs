@@ -10,10 +10,10 @@ use crate::model::Aircraft;
 use crate::modes::{self, ModeSet};
 use crate::stability::{self, StaticStability};
 use crate::trim::{self, TrimPoint, TrimSpec};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// How the aircraft class and flight-phase category were chosen.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Classification {
     /// Aircraft class.
     pub class: String,

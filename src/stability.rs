@@ -6,27 +6,28 @@
 use crate::eom::{self, Context, idx};
 use crate::model::Evaluation;
 use crate::trim::TrimPoint;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 
 /// One static check.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct StaticCheck {
     /// Identifier (`dcm_dcl`, `cm_at_zero_lift`, `cn_beta`, `cl_beta`).
-    pub id: &'static str,
+    pub id: Cow<'static, str>,
     /// What is required, in words.
-    pub requirement: &'static str,
+    pub requirement: Cow<'static, str>,
     /// The value.
     pub value: f64,
     /// Its unit.
-    pub unit: &'static str,
+    pub unit: Cow<'static, str>,
     /// Whether the requirement holds.
     pub pass: bool,
     /// The seed-004 equation it implements.
-    pub source: &'static str,
+    pub source: Cow<'static, str>,
 }
 
 /// Static stability results.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct StaticStability {
     /// The checks.
     pub checks: Vec<StaticCheck>,
@@ -127,36 +128,36 @@ pub fn static_stability(ctx: &Context, trim: &TrimPoint) -> StaticStability {
     let cg_x = ctx.aircraft.mass.cg[0];
     let checks = vec![
         StaticCheck {
-            id: "dcm_dcl",
-            requirement: "dCm/dCL < 0 (longitudinal static stability)",
+            id: "dcm_dcl".into(),
+            requirement: "dCm/dCL < 0 (longitudinal static stability)".into(),
             value: dcm_dcl,
-            unit: "1",
+            unit: "1".into(),
             pass: dcm_dcl < 0.0,
-            source: "seed 004, eq. 10",
+            source: "seed 004, eq. 10".into(),
         },
         StaticCheck {
-            id: "cm_at_zero_lift",
-            requirement: "Cm at CL = 0 > 0 (trimmable at positive lift)",
+            id: "cm_at_zero_lift".into(),
+            requirement: "Cm at CL = 0 > 0 (trimmable at positive lift)".into(),
             value: cm_zero,
-            unit: "1",
+            unit: "1".into(),
             pass: cm_zero > 0.0,
-            source: "seed 004, eq. 11",
+            source: "seed 004, eq. 11".into(),
         },
         StaticCheck {
-            id: "cn_beta",
-            requirement: "Cn_beta > 0 (directional static stability)",
+            id: "cn_beta".into(),
+            requirement: "Cn_beta > 0 (directional static stability)".into(),
             value: cn_beta,
-            unit: "1/rad",
+            unit: "1/rad".into(),
             pass: cn_beta > 0.0,
-            source: "seed 004, eq. 12",
+            source: "seed 004, eq. 12".into(),
         },
         StaticCheck {
-            id: "cl_beta",
-            requirement: "Cl_beta < 0 (lateral static stability, dihedral effect)",
+            id: "cl_beta".into(),
+            requirement: "Cl_beta < 0 (lateral static stability, dihedral effect)".into(),
             value: cl_beta,
-            unit: "1/rad",
+            unit: "1/rad".into(),
             pass: cl_beta < 0.0,
-            source: "seed 004, eq. 13",
+            source: "seed 004, eq. 13".into(),
         },
     ];
     StaticStability {

@@ -11,6 +11,7 @@ pub mod check;
 pub mod condition;
 pub mod forces;
 pub mod linearise_cmd;
+pub mod sweep_cmd;
 pub mod trim_cmd;
 
 /// fq: flying-qualities assessment of nonlinear aircraft models.
@@ -48,11 +49,17 @@ pub enum Command {
     /// Trim, then linearise: A, B, C, D with names and units, and the modes.
     #[command(alias = "linearize")]
     Linearise(linearise_cmd::LineariseArgs),
+    /// The whole chain over an altitude × speed grid: Level maps, tables, an HTML page.
+    #[command(
+        after_help = "Example: fq sweep data/boxwing.xml --alt 0:14000:1000m --speed 100:240:10m/s --out envelope\nfq sweep --help lists the options; fq sweep merge DIR... --out DIR joins shards."
+    )]
+    Sweep(sweep_cmd::SweepArgs),
 }
 
 /// Run fq with these arguments; returns the process exit code.
 pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
-    let cli = match Cli::try_parse_from(args) {
+    let args: Vec<OsString> = args.into_iter().collect();
+    let cli = match Cli::try_parse_from(&args) {
         Ok(c) => c,
         Err(e) => {
             let code = if e.use_stderr() { 2 } else { 0 };
@@ -60,7 +67,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
             return code;
         }
     };
-    match run(cli) {
+    match run(cli, &args) {
         Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e}");
@@ -69,13 +76,14 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
     }
 }
 
-fn run(cli: Cli) -> crate::Result<i32> {
+fn run(cli: Cli, args: &[OsString]) -> crate::Result<i32> {
     match cli.command {
         Command::Check { model } => check::run(&model),
         Command::Forces(a) => forces::run(&a),
         Command::Assess(a) => assess_cmd::run(&a),
         Command::Trim(a) => trim_cmd::run(&a),
         Command::Linearise(a) => linearise_cmd::run(&a),
+        Command::Sweep(a) => sweep_cmd::run(&a, args),
     }
 }
 

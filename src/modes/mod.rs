@@ -12,7 +12,7 @@ pub mod eigen;
 
 use crate::linearise::Linearisation;
 use crate::trim::TrimPoint;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Indices, within the full linear model, of the states used for the modes.
 const MODE_STATES: [usize; 8] = [0, 1, 2, 3, 4, 5, 6, 7];
@@ -26,7 +26,7 @@ const LAT: [usize; 4] = [1, 3, 5, 6];
 pub const AMBIGUOUS: f64 = 0.6;
 
 /// One mode: a complex pair (reported once, with the positive imaginary part) or a real root.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Mode {
     /// `short_period`, `phugoid`, `dutch_roll`, `roll`, `spiral`, `roll_spiral`,
     /// `short_period_real`, `phugoid_real`, or `unassigned`.
@@ -65,6 +65,10 @@ pub struct Mode {
     pub content: [f64; 8],
     /// Why it was named so.
     pub reason: String,
+    /// The scaled complex eigenvector [re, im] in the order of [`CONTENT`] (unit 2-norm);
+    /// used to track modes from point to point (not written in reports).
+    #[serde(skip)]
+    pub vector: Vec<[f64; 2]>,
 }
 
 impl Mode {
@@ -100,6 +104,7 @@ impl Mode {
             longitudinal_fraction: lon_frac,
             content,
             reason: String::new(),
+            vector: Vec::new(),
         }
     }
     /// Whether this is an oscillatory mode.
@@ -115,7 +120,7 @@ impl Mode {
 }
 
 /// A classic hand-method estimate beside the exact root.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Approximation {
     /// Which mode.
     pub mode: String,
@@ -130,7 +135,7 @@ pub struct Approximation {
 }
 
 /// All the modes of one linear model.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ModeSet {
     /// Named and unassigned modes.
     pub modes: Vec<Mode>,
@@ -223,7 +228,18 @@ pub fn analyse(
         // |phi/beta| unscaled: phi (rad) / (v/V) (rad)
         let pb = (v[6].0.hypot(v[6].1)) / ((v[1].0.hypot(v[1].1)) / vt).max(1e-300);
         phi_beta.push(pb);
-        modes.push((Mode::new((re, im), content, lon_frac), pb));
+        let mut mode = Mode::new((re, im), content, lon_frac);
+        let sv: Vec<[f64; 2]> = (0..n)
+            .map(|i| [v[i].0 * scale[i], v[i].1 * scale[i]])
+            .collect();
+        let sn = sv
+            .iter()
+            .map(|c| c[0] * c[0] + c[1] * c[1])
+            .sum::<f64>()
+            .sqrt()
+            .max(1e-300);
+        mode.vector = sv.iter().map(|c| [c[0] / sn, c[1] / sn]).collect();
+        modes.push((mode, pb));
     }
     let mut lon: Vec<usize> = (0..modes.len())
         .filter(|&i| modes[i].0.longitudinal_fraction >= 0.5)

@@ -492,10 +492,10 @@ fn statics_table(r: &Report) -> Table {
     for c in &r.statics.checks {
         let res = if c.pass { "pass" } else { "FAIL" };
         t.push(vec![
-            c.requirement.into(),
-            format!("{}{}", sig(c.value, 4), unit_suffix(c.unit)).into(),
+            c.requirement.as_ref().into(),
+            format!("{}{}", sig(c.value, 4), unit_suffix(&c.unit)).into(),
             colored(res.into(), Some(if c.pass { GREEN } else { RED })),
-            c.source.into(),
+            c.source.as_ref().into(),
         ]);
     }
     t

@@ -1,0 +1,812 @@
+//! The files of a sweep: `points.csv`, `sweep.json`, the SVG maps and `index.html`,
+//! written as one directory that appears whole or not at all.
+
+use super::html::{self, HtmlSection};
+use super::maps::{self, Boundary, Cell, MapGrid};
+use super::{Point, RawSweep, SCHEMA_VERSION, Sweep};
+use crate::criteria::CriteriaSet;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// The modes that get columns in `points.csv`, in this order.
+pub const MODE_COLUMNS: [&str; 8] = [
+    "short_period",
+    "phugoid",
+    "dutch_roll",
+    "roll",
+    "spiral",
+    "roll_spiral",
+    "short_period_real",
+    "phugoid_real",
+];
+
+/// A number for the CSV: full precision (shortest round-trip form), empty if absent.
+fn num(v: Option<f64>) -> String {
+    match v {
+        Some(x) if x.is_finite() => format!("{x}"),
+        _ => String::new(),
+    }
+}
+
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// Requirement ids graded anywhere in the sweep, in criteria-file order.
+fn criteria_ids(s: &Sweep, criteria: &CriteriaSet) -> Vec<String> {
+    let mut seen = std::collections::BTreeSet::new();
+    for p in &s.points {
+        if let Some(a) = &p.assessment {
+            for e in &a.entries {
+                seen.insert(e.id.clone());
+            }
+        }
+    }
+    criteria
+        .requirements
+        .iter()
+        .filter(|r| seen.contains(&r.id))
+        .map(|r| r.id.clone())
+        .collect()
+}
+
+/// `points.csv`: one row per grid point; empty cells where a value does not exist.
+pub fn points_csv(s: &Sweep, criteria: &CriteriaSet) -> String {
+    let ids = criteria_ids(s, criteria);
+    let mut head: Vec<String> = [
+        "index",
+        "alt_m",
+        "mach",
+        "tas_m_s",
+        "cas_m_s",
+        "eas_m_s",
+        "status",
+        "reason",
+        "overall_level",
+        "alpha_rad",
+        "theta_rad",
+        "elevator_cmd",
+        "throttle_cmd",
+        "warm_start",
+    ]
+    .iter()
+    .map(|x| x.to_string())
+    .collect();
+    for m in MODE_COLUMNS {
+        for q in ["re", "im", "wn_rad_s", "zeta", "confidence"] {
+            head.push(format!("{m}_{q}"));
+        }
+    }
+    for id in &ids {
+        for q in ["value", "level", "margin"] {
+            head.push(format!("{id}_{q}"));
+        }
+    }
+    let mut out = head.join(",");
+    out.push('\n');
+    for p in &s.points {
+        let r = &p.raw;
+        let t = r.trim.as_ref();
+        let mut row = vec![
+            r.index.to_string(),
+            num(Some(r.altitude_m)),
+            num(Some(r.mach)),
+            num(Some(r.tas_m_s)),
+            num(Some(r.cas_m_s)),
+            num(Some(r.eas_m_s)),
+            csv_field(&r.status),
+            csv_field(r.reason.as_deref().unwrap_or("")),
+            p.overall_level().map(|l| l.to_string()).unwrap_or_default(),
+            num(t.map(|t| t.alpha_rad)),
+            num(t.map(|t| t.theta_rad)),
+            num(t.map(|t| t.elevator_cmd)),
+            num(t.and_then(|t| t.throttle_cmd)),
+            t.map(|t| t.warm_start.to_string()).unwrap_or_default(),
+        ];
+        for m in MODE_COLUMNS {
+            let md = p.mode(m);
+            row.push(num(md.map(|x| x.eigenvalue[0])));
+            row.push(num(md.map(|x| x.eigenvalue[1])));
+            row.push(num(md.map(|x| x.wn_rad_s)));
+            row.push(num(md.filter(|x| x.is_oscillatory()).map(|x| x.zeta)));
+            row.push(num(md.map(|x| x.confidence)));
+        }
+        for id in &ids {
+            let e = p
+                .assessment
+                .as_ref()
+                .and_then(|a| a.entries.iter().find(|e| &e.id == id));
+            row.push(num(e.and_then(|e| e.value)));
+            row.push(
+                e.and_then(|e| e.level)
+                    .map(|l| l.to_string())
+                    .unwrap_or_default(),
+            );
+            row.push(num(e.and_then(|e| e.margin)));
+        }
+        out.push_str(&row.join(","));
+        out.push('\n');
+    }
+    out
+}
+
+/// One graded requirement at a point in `sweep.json`: what varies from point to point
+/// (the requirement's paragraph, source, mode, quantity and unit are in the top-level
+/// `requirements` table, under the same `id`).
+#[derive(serde::Serialize)]
+struct EntryWire<'a> {
+    id: &'a str,
+    value: Option<f64>,
+    level: Option<u8>,
+    margin: Option<f64>,
+    margin_ratio: Option<f64>,
+    binding_bound: Option<&'a str>,
+    next_level_bound: Option<&'a str>,
+    reason: Option<&'a str>,
+    notes: &'a [String],
+}
+
+/// The criteria at a point in `sweep.json`.
+#[derive(serde::Serialize)]
+struct CriteriaWire<'a> {
+    entries: Vec<EntryWire<'a>>,
+    worst_level_per_mode: &'a [crate::criteria::ModeLevel],
+    overall_level: Option<u8>,
+    overall_driving: &'a [String],
+}
+
+/// One point of `sweep.json`.
+#[derive(serde::Serialize)]
+struct PointWire<'a> {
+    index: usize,
+    i_alt: usize,
+    i_speed: usize,
+    altitude_m: f64,
+    tas_m_s: f64,
+    cas_m_s: f64,
+    eas_m_s: f64,
+    mach: f64,
+    qbar_pa: f64,
+    status: &'a str,
+    reason: Option<&'a str>,
+    detail: Option<&'a str>,
+    trim: Option<&'a super::TrimSummary>,
+    modes: Option<&'a [crate::modes::Mode]>,
+    mode_summary: Option<serde_json::Value>,
+    approximations: Option<&'a [crate::modes::Approximation]>,
+    mode_values: Option<&'a crate::criteria::ModeValues>,
+    criteria: Option<CriteriaWire<'a>>,
+    statics: Option<&'a crate::stability::StaticStability>,
+    linearisation_error: Option<f64>,
+    linear_models: Option<&'a serde_json::Value>,
+}
+
+fn point_wire(p: &Point) -> PointWire<'_> {
+    let r = &p.raw;
+    PointWire {
+        index: r.index,
+        i_alt: r.i_alt,
+        i_speed: r.i_speed,
+        altitude_m: r.altitude_m,
+        tas_m_s: r.tas_m_s,
+        cas_m_s: r.cas_m_s,
+        eas_m_s: r.eas_m_s,
+        mach: r.mach,
+        qbar_pa: r.qbar_pa,
+        status: &r.status,
+        reason: r.reason.as_deref(),
+        detail: r.detail.as_deref(),
+        trim: r.trim.as_ref(),
+        modes: r.modes.as_ref().map(|m| m.modes.as_slice()),
+        mode_summary: r.modes.as_ref().map(|m| {
+            serde_json::json!({
+                "dutch_roll_phi_beta": m.dutch_roll_phi_beta,
+                "n_alpha_g_per_rad": m.n_alpha_g_per_rad,
+                "cap": m.cap,
+                "max_eigen_residual": m.max_eigen_residual,
+            })
+        }),
+        approximations: r.modes.as_ref().map(|m| m.approximations.as_slice()),
+        mode_values: p.mode_values.as_ref(),
+        criteria: p.assessment.as_ref().map(|a| CriteriaWire {
+            entries: a
+                .entries
+                .iter()
+                .map(|e| EntryWire {
+                    id: &e.id,
+                    value: e.value,
+                    level: e.level,
+                    margin: e.margin,
+                    margin_ratio: e.margin_ratio,
+                    binding_bound: e.binding_bound.as_deref(),
+                    next_level_bound: e.next_level_bound.as_deref(),
+                    reason: e.reason.as_deref(),
+                    notes: &e.notes,
+                })
+                .collect(),
+            worst_level_per_mode: &a.worst_level_per_mode,
+            overall_level: a.overall_level,
+            overall_driving: &a.overall_driving,
+        }),
+        statics: r.statics.as_ref(),
+        linearisation_error: r.linearisation_error,
+        linear_models: r.linear_models.as_ref(),
+    }
+}
+
+/// `sweep.json` (schema `fq-sweep/1`, documented in `src/report/SCHEMA.md`): compact
+/// JSON at full precision.
+pub fn sweep_json(s: &Sweep, criteria: &CriteriaSet) -> String {
+    let mut status = BTreeMap::new();
+    let mut levels = BTreeMap::new();
+    for p in &s.points {
+        *status.entry(p.raw.status.clone()).or_insert(0usize) += 1;
+        if let Some(l) = p.overall_level() {
+            *levels.entry(l.to_string()).or_insert(0usize) += 1;
+        }
+    }
+    let ids = criteria_ids(s, criteria);
+    let requirements: Vec<serde_json::Value> = criteria
+        .requirements
+        .iter()
+        .filter(|r| ids.contains(&r.id))
+        .map(|r| {
+            serde_json::json!({
+                "id": r.id,
+                "paragraph": r.paragraph,
+                "source": format!("{} {}", criteria.source.id, r.citation()),
+                "mode": r.mode,
+                "quantity": r.quantity,
+                "unit": r.unit,
+                "status": r.status,
+            })
+        })
+        .collect();
+    let cooper_harper: Vec<serde_json::Value> = (1..=4u8)
+        .filter_map(|l| {
+            criteria
+                .cooper_harper_for(l)
+                .map(|c| serde_json::json!({"level": l, "range": c}))
+        })
+        .collect();
+    let points: Vec<PointWire> = s.points.iter().map(point_wire).collect();
+    let v = serde_json::json!({
+        "schema_version": SCHEMA_VERSION,
+        "fq_version": env!("CARGO_PKG_VERSION"),
+        "request": s.meta,
+        "conventions": {
+            "units": "SI: m, kg, s, N, Pa; angles rad, rates rad/s, unless a field name says otherwise",
+            "mode_content_order": crate::modes::CONTENT,
+            "eigenvalues": "[re, im] in 1/s; a complex pair is reported once, with im > 0",
+            "grid_order": "points are row-major: index = i_alt * n_speed + i_speed",
+        },
+        "requirements": requirements,
+        "cooper_harper": cooper_harper,
+        "summary": {
+            "n_points": s.points.len(),
+            "n_trimmed": s.n_trimmed(),
+            "status_counts": status,
+            "overall_level_counts": levels,
+            "worst_level": s.worst_level(),
+            "tracking": {"seeds": s.tracking_seeds, "renamed": s.tracking_renamed},
+        },
+        "points": points,
+    });
+    serde_json::to_string(&v).unwrap_or_else(|e| {
+        serde_json::json!({"schema_version": SCHEMA_VERSION, "error": e.to_string()}).to_string()
+    })
+}
+
+/// The shard file of a partial sweep (`shard.json`), read back by `fq sweep merge`.
+pub fn shard_json(r: &RawSweep) -> String {
+    serde_json::to_string(r).unwrap_or_else(|e| {
+        serde_json::json!({"schema_version": super::SHARD_SCHEMA_VERSION, "error": e.to_string()})
+            .to_string()
+    })
+}
+
+fn map_grid(s: &Sweep) -> MapGrid {
+    MapGrid {
+        alt_m: s.meta.grid.altitude.values_si.clone(),
+        speed: s.meta.grid.speed.values.clone(),
+        speed_label: s.meta.grid.speed_label(),
+    }
+}
+
+fn untrimmed(p: &Point) -> Option<Cell> {
+    if p.assessment.is_some() {
+        None
+    } else {
+        Some(Cell::Untrimmed {
+            reason: p.raw.reason.clone().unwrap_or_else(|| p.raw.status.clone()),
+        })
+    }
+}
+
+/// The non-classical regime shown on a mode's map, if the point has one.
+fn regime(p: &Point, mode: &str) -> Option<String> {
+    let alt: &[&str] = match mode {
+        "short_period" => &["short_period_real"],
+        "phugoid" => &["phugoid_real"],
+        "roll" | "spiral" => &["roll_spiral"],
+        _ => &[],
+    };
+    if p.mode(mode).is_some() {
+        return None;
+    }
+    alt.iter()
+        .find(|a| p.mode(a).is_some())
+        .map(|a| a.to_string())
+}
+
+fn cells(s: &Sweep, f: impl Fn(&Point) -> Cell) -> Vec<Cell> {
+    s.points
+        .iter()
+        .map(|p| untrimmed(p).unwrap_or_else(|| f(p)))
+        .collect()
+}
+
+/// Level boundaries of a quantity from the requirements that apply.
+fn boundaries(criteria: &CriteriaSet, s: &Sweep, mode: &str, quantity: &str) -> Vec<Boundary> {
+    let Ok((class, category, phase)) = super::class_selection(&s.meta.classification) else {
+        return Vec::new();
+    };
+    let mut out: Vec<Boundary> = Vec::new();
+    for r in criteria.applicable(class, category, phase) {
+        if r.mode != mode || r.quantity != quantity {
+            continue;
+        }
+        for b in &r.levels {
+            for (v, w) in [(b.min, "min"), (b.max, "max")] {
+                if let Some(v) = v.filter(|v| v.is_finite()) {
+                    if out
+                        .iter()
+                        .any(|x| (x.value - v).abs() <= 1e-12 * v.abs().max(1.0))
+                    {
+                        continue;
+                    }
+                    out.push(Boundary {
+                        value: v,
+                        label: format!("Level {} {w} {v} ({})", b.level, r.paragraph),
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// One map: file name, title, caption and the SVG.
+pub struct MapFile {
+    /// File name.
+    pub file: String,
+    /// Title.
+    pub title: String,
+    /// What it shows and how to read it.
+    pub caption: String,
+    /// The SVG.
+    pub svg: String,
+}
+
+/// Every map of a sweep.
+pub fn maps(s: &Sweep, criteria: &CriteriaSet) -> Vec<MapFile> {
+    let g = map_grid(s);
+    let mut out = Vec::new();
+    let level_cell = |level: Option<u8>, regime: Option<String>| Cell::Trimmed { level, regime };
+    let overall = cells(s, |p| level_cell(p.overall_level(), None));
+    let title = format!("{}: overall Level (worst requirement)", s.meta.model_name);
+    out.push(MapFile {
+        file: "level_overall.svg".into(),
+        svg: maps::level_map_svg(&g, &title, &overall),
+        title,
+        caption: "The worst MIL-F-8785C Level over every graded requirement at each trimmed point; points that do not trim are shown by reason and never given a Level.".into(),
+    });
+    for (mode, label) in [
+        ("short_period", "short period"),
+        ("phugoid", "phugoid"),
+        ("dutch_roll", "Dutch roll"),
+        ("roll", "roll mode"),
+        ("spiral", "spiral"),
+    ] {
+        let c = cells(s, |p| {
+            let rg = regime(p, mode);
+            let lvl = match &rg {
+                Some(r) if r == "roll_spiral" => p.mode_level("roll_spiral"),
+                _ => p.mode_level(mode),
+            };
+            level_cell(lvl, rg)
+        });
+        let title = format!("{}: {label} Level", s.meta.model_name);
+        out.push(MapFile {
+            file: format!("level_{mode}.svg"),
+            svg: maps::level_map_svg(&g, &title, &c),
+            title,
+            caption: format!("Worst Level of the {label} requirements, with modes tracked from point to point; where the classical {label} does not exist its non-classical replacement is named."),
+        });
+    }
+    let cap_level = |p: &Point| {
+        p.assessment.as_ref().and_then(|a| {
+            a.entries
+                .iter()
+                .filter(|e| e.quantity == "cap")
+                .filter_map(|e| e.level)
+                .max()
+        })
+    };
+    let c = cells(s, |p| level_cell(cap_level(p), None));
+    let title = format!("{}: CAP Level", s.meta.model_name);
+    out.push(MapFile {
+        file: "level_cap.svg".into(),
+        svg: maps::level_map_svg(&g, &title, &c),
+        title,
+        caption: "Level of the control anticipation parameter CAP = omega_sp^2/(n/alpha) (MIL-F-8785C 3.2.2.1.1, Figures 1-3).".into(),
+    });
+
+    type Getter = Box<dyn Fn(&Point) -> Option<f64>>;
+    /// file, what, unit label, value, (mode, quantity) of its Level bounds
+    type Contour<'a> = (
+        &'a str,
+        &'a str,
+        &'a str,
+        Getter,
+        Option<(&'a str, &'a str)>,
+    );
+    let osc = |name: &'static str, f: fn(&crate::modes::Mode) -> f64| -> Getter {
+        Box::new(move |p: &Point| p.mode(name).filter(|m| m.is_oscillatory()).map(f))
+    };
+    let contours: Vec<Contour> = vec![
+        (
+            "contour_wn_sp.svg",
+            "short-period natural frequency",
+            "omega_n,sp, rad/s",
+            osc("short_period", |m| m.wn_rad_s),
+            None,
+        ),
+        (
+            "contour_zeta_sp.svg",
+            "short-period damping ratio",
+            "zeta_sp",
+            osc("short_period", |m| m.zeta),
+            Some(("short_period", "zeta")),
+        ),
+        (
+            "contour_cap.svg",
+            "control anticipation parameter",
+            "CAP, 1/(g s^2)",
+            Box::new(|p: &Point| p.raw.modes.as_ref().and_then(|m| m.cap)),
+            Some(("short_period", "cap")),
+        ),
+        (
+            "contour_zeta_ph.svg",
+            "phugoid damping ratio",
+            "zeta_ph",
+            osc("phugoid", |m| m.zeta),
+            Some(("phugoid", "zeta")),
+        ),
+        (
+            "contour_zeta_d.svg",
+            "Dutch-roll damping ratio",
+            "zeta_d",
+            osc("dutch_roll", |m| m.zeta),
+            Some(("dutch_roll", "zeta")),
+        ),
+        (
+            "contour_zeta_wn_d.svg",
+            "Dutch-roll zeta times omega_n",
+            "zeta_d omega_n,d, rad/s",
+            osc("dutch_roll", |m| m.zeta * m.wn_rad_s),
+            Some(("dutch_roll", "zeta_omega_n")),
+        ),
+        (
+            "contour_t_r.svg",
+            "roll-mode time constant",
+            "T_R, s",
+            Box::new(|p: &Point| {
+                p.mode("roll")
+                    .filter(|m| m.eigenvalue[0] < 0.0)
+                    .map(|m| -1.0 / m.eigenvalue[0])
+            }),
+            Some(("roll", "tau")),
+        ),
+        (
+            "contour_t2_s.svg",
+            "spiral time to double amplitude",
+            "T2,s, s",
+            Box::new(|p: &Point| p.mode("spiral").and_then(|m| m.t_double_s)),
+            Some(("spiral", "t_double")),
+        ),
+    ];
+    for (file, what, unit, get, q) in contours {
+        let values: Vec<Option<f64>> = s
+            .points
+            .iter()
+            .map(|p| {
+                if p.assessment.is_some() {
+                    get(p).filter(|v| v.is_finite())
+                } else {
+                    None
+                }
+            })
+            .collect();
+        let c = cells(s, |_| level_cell(None, None));
+        let b = q
+            .map(|(m, qn)| boundaries(criteria, s, m, qn))
+            .unwrap_or_default();
+        let title = format!("{}: {what}", s.meta.model_name);
+        let mut caption = format!(
+            "{what} ({unit}) at each trimmed point; blank where the mode does not exist or the value is not defined"
+        );
+        if q.is_none() {
+            caption.push_str(
+                "; its Level bounds depend on n/alpha, so they are drawn on the CAP map instead",
+            );
+        } else {
+            caption.push_str("; the Level boundaries of the requirements that apply are drawn and labelled (unadjusted bounds)");
+        }
+        if file == "contour_t2_s.svg" {
+            caption.push_str("; a convergent spiral has no time to double and is left blank");
+        }
+        caption.push('.');
+        out.push(MapFile {
+            file: file.into(),
+            svg: maps::contour_map_svg(&g, &title, unit, &values, &c, &b),
+            title,
+            caption,
+        });
+    }
+    out
+}
+
+/// The meta table of the page.
+fn meta_rows(s: &Sweep) -> Vec<(String, String)> {
+    let m = &s.meta;
+    let g = &m.grid;
+    let c = &m.classification;
+    vec![
+        (
+            "model".into(),
+            format!("{} ({})", m.model_name, m.model_path),
+        ),
+        ("mass".into(), format!("{:.1} kg", m.mass_kg)),
+        (
+            "CG (structural x, y, z)".into(),
+            format!("{:.4} m, {:.4} m, {:.4} m", m.cg_m[0], m.cg_m[1], m.cg_m[2]),
+        ),
+        (
+            "altitudes".into(),
+            format!(
+                "{} ({} values, {:.0} m to {:.0} m)",
+                g.altitude.text,
+                g.altitude.values.len(),
+                g.altitude.values_si.first().copied().unwrap_or(f64::NAN),
+                g.altitude.values_si.last().copied().unwrap_or(f64::NAN)
+            ),
+        ),
+        (
+            "speeds".into(),
+            format!(
+                "{} ({} values, {})",
+                g.speed.text,
+                g.speed.values.len(),
+                g.speed_label()
+            ),
+        ),
+        ("trim".into(), m.trim_type.clone()),
+        (
+            "class and category".into(),
+            format!(
+                "Class {}{}, Category {}{}{}",
+                c.class,
+                if c.class_inferred {
+                    format!(" (inferred: {})", c.class_reason)
+                } else {
+                    String::new()
+                },
+                c.category,
+                c.flight_phase
+                    .as_deref()
+                    .map(|p| format!(", Flight Phase {p}"))
+                    .unwrap_or_default(),
+                if c.category_inferred {
+                    " (assumed)"
+                } else {
+                    ""
+                }
+            ),
+        ),
+        (
+            "criteria".into(),
+            m.criteria_file
+                .clone()
+                .unwrap_or_else(|| "MIL-F-8785C (built in)".into()),
+        ),
+        (
+            "points".into(),
+            format!("{} of {} trimmed and graded", s.n_trimmed(), s.points.len()),
+        ),
+        (
+            "worst Level".into(),
+            s.worst_level()
+                .map(|l| {
+                    if l == 4 {
+                        "worse than Level 3".to_string()
+                    } else {
+                        format!("Level {l}")
+                    }
+                })
+                .unwrap_or_else(|| "none graded".into()),
+        ),
+        ("fq".into(), env!("CARGO_PKG_VERSION").into()),
+    ]
+}
+
+/// `index.html`: every map inline, with the model, the options and the command.
+pub fn index_html(s: &Sweep, maps: &[MapFile]) -> String {
+    let sections: Vec<HtmlSection> = maps
+        .iter()
+        .map(|m| HtmlSection {
+            title: m.title.clone(),
+            svg: m.svg.clone(),
+            caption: format!("{} ({})", m.caption, m.file),
+        })
+        .collect();
+    let mut status = BTreeMap::new();
+    for p in &s.points {
+        if p.assessment.is_none() {
+            let key = format!(
+                "{}: {}",
+                p.raw.status,
+                p.raw.reason.clone().unwrap_or_default()
+            );
+            *status.entry(key).or_insert(0usize) += 1;
+        }
+    }
+    let mut notes = vec![format!(
+        "Modes tracked from point to point by eigenvector similarity (MAC) and eigenvalue continuity from {} seed point(s); {} mode name(s) changed by tracking.",
+        s.tracking_seeds.len(),
+        s.tracking_renamed
+    )];
+    for (k, n) in status {
+        let mut line = String::new();
+        let _ = write!(line, "{n} point(s) not graded: {k}");
+        notes.push(line);
+    }
+    notes.push(
+        "Data: points.csv (one row per point) and sweep.json (schema fq-sweep/1, full precision)."
+            .into(),
+    );
+    html::page(
+        &format!("fq sweep: {}", s.meta.model_name),
+        &meta_rows(s),
+        &s.meta.command,
+        &sections,
+        &notes,
+    )
+}
+
+/// All files of a finished sweep: (name, bytes).
+pub fn files(s: &Sweep, criteria: &CriteriaSet) -> Vec<(String, Vec<u8>)> {
+    let maps = maps(s, criteria);
+    let mut f = vec![
+        (
+            "points.csv".to_string(),
+            points_csv(s, criteria).into_bytes(),
+        ),
+        (
+            "sweep.json".to_string(),
+            sweep_json(s, criteria).into_bytes(),
+        ),
+        ("index.html".to_string(), index_html(s, &maps).into_bytes()),
+    ];
+    for m in maps {
+        f.push((m.file, m.svg.into_bytes()));
+    }
+    f
+}
+
+/// Names a directory must contain (one of) for fq to replace it.
+const FQ_MARKERS: [&str; 4] = ["sweep.json", "shard.json", "report.json", "index.html"];
+
+fn unique(dir: &Path, stem: &str, what: &str) -> PathBuf {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_nanos())
+        .unwrap_or(0);
+    let k = COUNTER.fetch_add(1, Ordering::Relaxed);
+    dir.join(format!(
+        ".{stem}.fq-{what}-{}-{nanos}-{k}",
+        std::process::id()
+    ))
+}
+
+/// Write a whole directory: every file into a fresh temporary directory beside the
+/// target, then renamed into place, so that a reader sees the old set or the new one,
+/// never a mix, and files of an earlier run are gone. An existing target is replaced
+/// only if it is empty or an fq output (it holds one of `sweep.json`, `shard.json`,
+/// `report.json`, `index.html`). On failure the old directory is left as it was and
+/// no temporary files remain.
+pub fn write_dir_atomic(target: &Path, files: &[(String, Vec<u8>)]) -> crate::Result<()> {
+    let parent = target
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let stem = target
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_else(|| "out".into());
+    std::fs::create_dir_all(parent).map_err(|e| crate::Error::io(parent, e))?;
+    if target.exists() {
+        if !target.is_dir() {
+            return Err(crate::Error::Usage(format!(
+                "--out {}: exists and is not a directory",
+                target.display()
+            )));
+        }
+        let empty = std::fs::read_dir(target)
+            .map_err(|e| crate::Error::io(target, e))?
+            .next()
+            .is_none();
+        if !empty && !FQ_MARKERS.iter().any(|m| target.join(m).exists()) {
+            return Err(crate::Error::Usage(format!(
+                "--out {}: the directory exists and is not an fq output; remove it or choose another",
+                target.display()
+            )));
+        }
+    }
+    let tmp = unique(parent, &stem, "new");
+    let result = (|| -> crate::Result<()> {
+        std::fs::create_dir(&tmp).map_err(|e| crate::Error::io(&tmp, e))?;
+        for (name, bytes) in files {
+            let p = tmp.join(name);
+            if let Some(d) = p.parent() {
+                std::fs::create_dir_all(d).map_err(|e| crate::Error::io(d, e))?;
+            }
+            std::fs::write(&p, bytes).map_err(|e| crate::Error::io(&p, e))?;
+        }
+        // Move the old set aside, the new one in; retry if another run got in between.
+        for _ in 0..50 {
+            let old = unique(parent, &stem, "old");
+            let moved_old = match std::fs::rename(target, &old) {
+                Ok(()) => true,
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => false,
+                Err(e) => return Err(crate::Error::io(target, e)),
+            };
+            match std::fs::rename(&tmp, target) {
+                Ok(()) => {
+                    if moved_old {
+                        let _ = std::fs::remove_dir_all(&old);
+                    }
+                    return Ok(());
+                }
+                Err(_) if target.exists() => {
+                    // Another writer put its set in place after we moved ours aside.
+                    if moved_old {
+                        let _ = std::fs::remove_dir_all(&old);
+                    }
+                    continue;
+                }
+                Err(e) => {
+                    if moved_old {
+                        let _ = std::fs::rename(&old, target);
+                    }
+                    return Err(crate::Error::io(target, e));
+                }
+            }
+        }
+        Err(crate::Error::Usage(format!(
+            "--out {}: other runs kept replacing the directory; try again",
+            target.display()
+        )))
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+    result
+}
