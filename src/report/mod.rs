@@ -303,6 +303,62 @@ fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> crate::Result<PathBuf> 
     Ok(path)
 }
 
+/// `index.html` of an assessed point: the report as text and every plot inline, in one
+/// self-contained page (the same page layout as `fq sweep`'s).
+fn index_html(report: &Report, dir: &Path, plots: &[PlotFile]) -> String {
+    let c = &report.condition;
+    let meta = vec![
+        (
+            "model".to_string(),
+            format!("{} ({})", report.model.name, report.model.path),
+        ),
+        (
+            "condition".to_string(),
+            format!(
+                "{:.0} m, Mach {:.4}, TAS {:.2} m/s, CAS {:.2} m/s",
+                c.altitude_m, c.mach, c.tas_m_s, c.cas_m_s
+            ),
+        ),
+        (
+            "mass".to_string(),
+            format!("{:.1} kg", report.model.mass_kg),
+        ),
+        (
+            "overall Level".to_string(),
+            match report.overall_level {
+                Some(4) => "worse than Level 3".to_string(),
+                Some(l) => format!("Level {l}"),
+                None => "none graded".to_string(),
+            },
+        ),
+        ("fq".to_string(), report.fq_version.to_string()),
+    ];
+    let mut sections = Vec::new();
+    let mut notes = Vec::new();
+    for p in plots {
+        match &p.skipped {
+            None => match std::fs::read_to_string(dir.join(p.file)) {
+                Ok(svg) => sections.push(crate::sweep::html::HtmlSection {
+                    title: p.title.to_string(),
+                    svg,
+                    caption: p.file.to_string(),
+                }),
+                Err(e) => notes.push(format!("{}: could not be read back: {e}", p.file)),
+            },
+            Some(why) => notes.push(format!("{} not drawn: {why}", p.title)),
+        }
+    }
+    notes.push("Data: report.json (schema fq-report/1, full precision) and report.md.".into());
+    crate::sweep::html::page_with_text(
+        &format!("fq assess: {}", report.model.name),
+        &meta,
+        "",
+        Some(("Report", &text(report, false))),
+        &sections,
+        &notes,
+    )
+}
+
 /// One plot of the output directory: its file, title, and why it is missing if it is.
 #[derive(Debug, Clone)]
 pub struct PlotFile {
@@ -382,5 +438,7 @@ pub fn write_out_dir(
     );
     let md = markdown(report, &plots);
     written.push(write_atomic(dir, "report.md", md.as_bytes())?);
+    let page = index_html(report, dir, &plots);
+    written.push(write_atomic(dir, "index.html", page.as_bytes())?);
     Ok(written)
 }
