@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Regenerate the example reports in reports/: the box-wing cruise case (seed 004) and
-# JSBSim's 737 and A320 at cruise (needs the venv of scripts/setup_venv.sh).
+# Regenerate the example reports in reports/: the box-wing cruise case (seed 004), JSBSim's
+# 737 and A320 at cruise (needs the venv of scripts/setup_venv.sh), and the envelope sweeps
+# (box wing over seed 004's 0-14 000 m x 100-240 m/s, the 737 over its own envelope).
 #   scripts/make_reports.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,10 +16,20 @@ run() { # name model args...
 }
 run boxwing-cruise data/boxwing.xml
 run boxwing-landing data/boxwing.xml --ic data/boxwing/reset_landing.xml --flaps 1 --gear-down --phase landing
+sweep() { # name model args...
+    local name="$1" model="$2"; shift 2
+    # exit 1 (some point worse than Level 1) is a result, not an error
+    "$FQ" sweep "$model" "$@" --out "reports/$name" > "reports/$name.txt" || [ $? -eq 1 ]
+    mv "reports/$name.txt" "reports/$name/summary.txt"
+    echo "reports/$name"
+}
+# seed 004 section 4.2.2, FIG. 12-14: 0..14 000 m x 100..240 m/s, cruise configuration
+sweep boxwing-envelope data/boxwing.xml --alt 0:14000:1000m --speed 100:240:5m/s --phase cruise
 if [ -x .venv/bin/python ]; then
     R="$(.venv/bin/python -c 'import jsbsim; print(jsbsim.get_default_root_dir())')"
     run 737-cruise "$R/aircraft/737/737.xml" --alt 30000ft --speed 0.78M --class III --phase cruise
     run A320-cruise "$R/aircraft/A320/A320.xml" --alt 35000ft --speed 0.78M --class III --phase cruise
+    sweep 737-envelope "$R/aircraft/737/737.xml" --alt 0:41000:2000ft --speed 0.3:0.82:0.02M --class III --phase cruise
 else
     echo "no .venv: JSBSim aircraft reports skipped (run scripts/setup_venv.sh)" >&2
 fi

@@ -429,3 +429,146 @@ fn the_output_directory_is_replaced_whole_and_foreign_ones_are_refused() {
         .collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
+
+/// `sweep.json` has exactly the fields that src/report/SCHEMA-sweep.md documents, at the
+/// top level, in `request`, in `summary` and in every point.
+#[test]
+fn sweep_json_has_exactly_the_documented_fields() {
+    let d = tmpdir();
+    let out = p(d.path(), "env");
+    run_sweep(&out, &[]);
+    let s = json(&Path::new(&out).join("sweep.json"));
+    let keys = |v: &serde_json::Value| -> Vec<String> {
+        let mut k: Vec<String> = v.as_object().expect("object").keys().cloned().collect();
+        k.sort();
+        k
+    };
+    let sorted = |v: &[&str]| -> Vec<String> {
+        let mut k: Vec<String> = v.iter().map(|s| s.to_string()).collect();
+        k.sort();
+        k
+    };
+    assert_eq!(
+        keys(&s),
+        sorted(&[
+            "schema_version",
+            "fq_version",
+            "request",
+            "conventions",
+            "requirements",
+            "cooper_harper",
+            "summary",
+            "points"
+        ])
+    );
+    assert_eq!(
+        keys(&s["request"]),
+        sorted(&[
+            "command",
+            "model_path",
+            "model_name",
+            "mass_kg",
+            "cg_m",
+            "grid",
+            "classification",
+            "criteria_file",
+            "trim_type",
+            "require",
+            "matrices"
+        ])
+    );
+    assert_eq!(
+        keys(&s["summary"]),
+        sorted(&[
+            "n_points",
+            "n_trimmed",
+            "status_counts",
+            "overall_level_counts",
+            "worst_level",
+            "tracking"
+        ])
+    );
+    let point_keys = sorted(&[
+        "index",
+        "i_alt",
+        "i_speed",
+        "altitude_m",
+        "tas_m_s",
+        "cas_m_s",
+        "eas_m_s",
+        "mach",
+        "qbar_pa",
+        "status",
+        "reason",
+        "detail",
+        "trim",
+        "modes",
+        "mode_summary",
+        "approximations",
+        "mode_values",
+        "criteria",
+        "statics",
+        "linearisation_error",
+        "linear_models",
+    ]);
+    let mut untrimmed = 0;
+    for pt in s["points"].as_array().unwrap() {
+        assert_eq!(keys(pt), point_keys);
+        if pt["status"] != "converged" {
+            untrimmed += 1;
+            for k in ["trim", "modes", "criteria", "mode_values"] {
+                assert!(pt[k].is_null(), "{k} present at an untrimmed point");
+            }
+        } else {
+            assert_eq!(
+                keys(&pt["criteria"]),
+                sorted(&[
+                    "entries",
+                    "worst_level_per_mode",
+                    "overall_level",
+                    "overall_driving"
+                ])
+            );
+        }
+    }
+    assert!(
+        untrimmed > 0,
+        "the grid reaches the stall boundary (seed-004 envelope)"
+    );
+}
+
+/// `--mass` with a comma list: one map set per loading, and a heavier box wing trims at a
+/// higher angle of attack at the same point (lift = weight).
+#[test]
+fn each_loading_gets_its_own_map_set() {
+    let d = tmpdir();
+    let out = p(d.path(), "env");
+    let o = fq(&[
+        "sweep",
+        "data/boxwing.xml",
+        "--alt",
+        "5000m",
+        "--speed",
+        "150:170:20m/s",
+        "--mass",
+        "60t,73.5t",
+        "--out",
+        &out,
+    ]);
+    assert!(
+        [0, 1].contains(&code(&o)),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let light = json(&Path::new(&out).join("mass_60t_cg-x_model/sweep.json"));
+    let heavy = json(&Path::new(&out).join("mass_73.5t_cg-x_model/sweep.json"));
+    assert!(Path::new(&out).join("index.html").is_file());
+    assert!((light["request"]["mass_kg"].as_f64().unwrap() - 60_000.0).abs() < 1e-6);
+    let a = |s: &serde_json::Value| s["points"][0]["trim"]["alpha_rad"].as_f64().unwrap();
+    assert!(
+        a(&heavy) > a(&light),
+        "alpha {} vs {}",
+        a(&heavy),
+        a(&light)
+    );
+}

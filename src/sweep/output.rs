@@ -271,33 +271,43 @@ pub fn sweep_json(s: &Sweep, criteria: &CriteriaSet) -> String {
         .filter_map(|l| {
             criteria
                 .cooper_harper_for(l)
-                .map(|c| serde_json::json!({"level": l, "range": c}))
+                .and_then(|c| serde_json::to_value(c).ok())
         })
         .collect();
-    let points: Vec<PointWire> = s.points.iter().map(point_wire).collect();
-    let v = serde_json::json!({
-        "schema_version": SCHEMA_VERSION,
-        "fq_version": env!("CARGO_PKG_VERSION"),
-        "request": s.meta,
-        "conventions": {
+    #[derive(serde::Serialize)]
+    struct SweepWire<'a> {
+        schema_version: &'static str,
+        fq_version: &'static str,
+        request: &'a super::SweepMeta,
+        conventions: serde_json::Value,
+        requirements: Vec<serde_json::Value>,
+        cooper_harper: Vec<serde_json::Value>,
+        summary: serde_json::Value,
+        points: Vec<PointWire<'a>>,
+    }
+    let w = SweepWire {
+        schema_version: SCHEMA_VERSION,
+        fq_version: env!("CARGO_PKG_VERSION"),
+        request: &s.meta,
+        conventions: serde_json::json!({
             "units": "SI: m, kg, s, N, Pa; angles rad, rates rad/s, unless a field name says otherwise",
             "mode_content_order": crate::modes::CONTENT,
             "eigenvalues": "[re, im] in 1/s; a complex pair is reported once, with im > 0",
             "grid_order": "points are row-major: index = i_alt * n_speed + i_speed",
-        },
-        "requirements": requirements,
-        "cooper_harper": cooper_harper,
-        "summary": {
+        }),
+        requirements,
+        cooper_harper,
+        summary: serde_json::json!({
             "n_points": s.points.len(),
             "n_trimmed": s.n_trimmed(),
             "status_counts": status,
             "overall_level_counts": levels,
             "worst_level": s.worst_level(),
             "tracking": {"seeds": s.tracking_seeds, "renamed": s.tracking_renamed},
-        },
-        "points": points,
-    });
-    serde_json::to_string(&v).unwrap_or_else(|e| {
+        }),
+        points: s.points.iter().map(point_wire).collect(),
+    };
+    serde_json::to_string(&w).unwrap_or_else(|e| {
         serde_json::json!({"schema_version": SCHEMA_VERSION, "error": e.to_string()}).to_string()
     })
 }
@@ -691,16 +701,13 @@ pub fn index_html(s: &Sweep, maps: &[MapFile]) -> String {
 
 /// All files of a finished sweep: (name, bytes).
 pub fn files(s: &Sweep, criteria: &CriteriaSet) -> Vec<(String, Vec<u8>)> {
-    let maps = maps(s, criteria);
+    let ((maps, csv), json) = rayon::join(
+        || rayon::join(|| maps(s, criteria), || points_csv(s, criteria)),
+        || sweep_json(s, criteria),
+    );
     let mut f = vec![
-        (
-            "points.csv".to_string(),
-            points_csv(s, criteria).into_bytes(),
-        ),
-        (
-            "sweep.json".to_string(),
-            sweep_json(s, criteria).into_bytes(),
-        ),
+        ("points.csv".to_string(), csv.into_bytes()),
+        ("sweep.json".to_string(), json.into_bytes()),
         ("index.html".to_string(), index_html(s, &maps).into_bytes()),
     ];
     for m in maps {
