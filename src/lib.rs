@@ -28,6 +28,7 @@ pub mod report;
 pub mod stability;
 pub mod sweep;
 pub mod trim;
+pub mod uncertainty;
 pub mod units;
 
 pub use error::{Error, Result};

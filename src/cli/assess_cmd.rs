@@ -49,6 +49,19 @@ pub struct AssessArgs {
     /// Colour.
     #[arg(long, value_enum, default_value = "auto")]
     pub color: ColorChoice,
+    /// Uncertain inputs (TOML, see `fq::uncertainty::spec`): sample the model and report
+    /// the probability of each Level and the inputs that drive it.
+    #[arg(long)]
+    pub uncertainty: Option<PathBuf>,
+    /// Number of samples with --uncertainty.
+    #[arg(long, default_value_t = 1000)]
+    pub samples: usize,
+    /// Random seed with --uncertainty (the same seed gives the same numbers on any thread count).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// With --uncertainty: write every sample into the JSON too.
+    #[arg(long)]
+    pub samples_out: bool,
 }
 
 /// Run `fq assess`.
@@ -89,6 +102,9 @@ pub fn run(a: &AssessArgs) -> crate::Result<i32> {
     // A reference found beside the model is shown only at the condition it was made for.
     let comparison = comparison.filter(|c| !auto_compare || reference_matches(c, &spec));
     let ctx = condition::context(&a.condition, &ac)?;
+    if let Some(u) = &a.uncertainty {
+        return run_uncertainty(a, u, &ac, ctx.gravity, &spec, &criteria, &req);
+    }
     let t = crate::trim::trim(&ctx, spec)?;
     if !t.converged() {
         return Err(crate::Error::Trim(t.diagnostics()));
@@ -136,4 +152,45 @@ fn reference_matches(reference: &serde_json::Value, spec: &crate::trim::TrimSpec
     let h = c["h_m"].as_f64().unwrap_or(f64::NAN);
     let m = c["mach"].as_f64().unwrap_or(f64::NAN);
     (h - spec.altitude).abs() < 1.0 && (m - mach).abs() < 1e-3
+}
+
+/// `fq assess --uncertainty UNC.toml`: the probability of each Level.
+fn run_uncertainty(
+    a: &AssessArgs,
+    file: &std::path::Path,
+    ac: &crate::model::Aircraft,
+    gravity: crate::eom::Gravity,
+    spec: &crate::trim::TrimSpec,
+    criteria: &CriteriaSet,
+    req: &ClassRequest,
+) -> crate::Result<i32> {
+    use crate::uncertainty::{self, output};
+    if a.samples == 0 || a.samples > 10_000_000 {
+        return Err(crate::Error::Usage(
+            "--samples must be between 1 and 10 000 000".into(),
+        ));
+    }
+    let u = uncertainty::UncertaintySpec::load(file)?;
+    let study = uncertainty::run(ac, gravity, spec, criteria, req, u, a.samples, a.seed)?;
+    let s = output::summary(&study);
+    if let Some(dir) = &a.out {
+        let command: Vec<String> = std::env::args().collect();
+        let files = output::files(
+            &study,
+            &s,
+            criteria,
+            &format!("{} ({})", ac.name, ac.path.display()),
+            &command.join(" "),
+            a.samples_out,
+        );
+        crate::sweep::output::write_dir_atomic(dir, &files)?;
+        eprintln!("wrote {} ({} files)", dir.display(), files.len());
+    }
+    if a.json {
+        println!("{}", output::json(&study, &s, a.samples_out));
+    } else {
+        print!("{}", output::text(&study, &s));
+    }
+    let worst = study.nominal.assessment.overall_level.unwrap_or(4);
+    Ok(if worst <= a.require { 0 } else { 1 })
 }

@@ -453,6 +453,38 @@ struct Kin {
 }
 
 impl Compiled {
+    /// Make every statement that writes property `idx` write `scale · value + offset`
+    /// instead; a property that no statement writes (a constant) is patched in the
+    /// initial values. Returns how many statements were changed (0 for a constant).
+    pub fn perturb_property(&mut self, idx: usize, scale: f64, offset: f64) -> usize {
+        let mut n = 0;
+        for ops in self.ops.iter_mut() {
+            let mut k = 0;
+            while k < ops.len() {
+                if ops[k] == Op::Store(idx as u32) {
+                    ops.insert(k, Op::AddConst(offset));
+                    ops.insert(k, Op::MulConst(scale));
+                    k += 3;
+                    n += 1;
+                } else {
+                    k += 1;
+                }
+            }
+        }
+        if n == 0 {
+            for v in [&mut self.initial, &mut self.fresh] {
+                if let Some(x) = v.get_mut(idx) {
+                    *x = *x * scale + offset;
+                }
+            }
+            for (i, c) in self.constants.iter_mut() {
+                if *i == idx {
+                    *c = *c * scale + offset;
+                }
+            }
+        }
+        n
+    }
     /// Mass properties in SI.
     pub fn mass_si(&self) -> MassProperties {
         let k = SLUG * FT * FT;

@@ -268,6 +268,40 @@ impl Aircraft {
     pub fn n_engines(&self) -> usize {
         self.engines.len()
     }
+    /// Perturb a function (or any computed property) by its name in the model file:
+    /// its output becomes `scale · value + offset` wherever it is read (for uncertainty
+    /// studies). An unknown name is an error with the nearest known names.
+    pub fn perturb_function(&mut self, name: &str, scale: f64, offset: f64) -> crate::Result<()> {
+        if !(scale.is_finite() && offset.is_finite()) {
+            return Err(crate::Error::Usage(format!(
+                "perturbation of {name}: scale {scale} and offset {offset} must be finite"
+            )));
+        }
+        let Some(i) = self.model.reg.get(name) else {
+            let hint = self
+                .model
+                .reg
+                .nearest(name, 0..self.model.reg.len())
+                .map(|n| format!(" (did you mean {n}?)"))
+                .unwrap_or_default();
+            return Err(crate::Error::Usage(format!(
+                "{}: no function or property named {name}{hint}",
+                self.path.display()
+            )));
+        };
+        self.model.perturb_property(i, scale, offset);
+        Ok(())
+    }
+    /// Scale the principal moments of inertia Ixx, Iyy, Izz (products unchanged), keeping
+    /// mass and CG.
+    pub fn scale_inertia(&mut self, k: [f64; 3]) {
+        let (w, cg, mut j) = (self.model.weight_lbs, self.model.cg_in, self.model.j);
+        for (a, f) in k.iter().enumerate() {
+            j[a][a] *= f;
+        }
+        self.model.set_mass(w, cg, j);
+        self.mass = self.model.mass_si();
+    }
     /// Replace the total mass (kg) and/or the CG x position (structural frame,
     /// x aft, m). A new mass scales the inertia tensor with it (radii of
     /// gyration kept); a new CG keeps the inertia about the new CG unchanged.

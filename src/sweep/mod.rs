@@ -216,7 +216,8 @@ pub fn shard_rows(n_rows: usize, shard: Option<(usize, usize)>) -> Vec<usize> {
     }
 }
 
-fn reason_class(status: &TrimStatus) -> (String, String) {
+/// The status word and the short reason class of a trim that stopped (for maps and tables).
+pub fn reason_class(status: &TrimStatus) -> (String, String) {
     match status {
         TrimStatus::Converged => ("converged".into(), String::new()),
         TrimStatus::Saturated { variables } => {
