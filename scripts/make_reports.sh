@@ -25,6 +25,11 @@ sweep() { # name model args...
 }
 # seed 004 section 4.2.2, FIG. 12-14: 0..14 000 m x 100..240 m/s, cruise configuration
 sweep boxwing-envelope data/boxwing.xml --alt 0:14000:1000m --speed 100:240:5m/s --phase cruise
+# +-10 % (1 sigma) on seven derivatives and +-0.2 m on the CG, 10 000 samples, at cruise
+"$FQ" assess data/boxwing.xml --uncertainty data/boxwing/uncertainty.toml --samples 10000 --seed 1 \
+    --out reports/boxwing-uncertainty > reports/boxwing-uncertainty.txt || [ $? -eq 1 ]
+mv reports/boxwing-uncertainty.txt reports/boxwing-uncertainty/summary.txt
+echo reports/boxwing-uncertainty
 if [ -x .venv/bin/python ]; then
     R="$(.venv/bin/python -c 'import jsbsim; print(jsbsim.get_default_root_dir())')"
     run 737-cruise "$R/aircraft/737/737.xml" --alt 30000ft --speed 0.78M --class III --phase cruise

@@ -572,3 +572,63 @@ fn each_loading_gets_its_own_map_set() {
         a(&light)
     );
 }
+
+/// `--uncertainty` on a sweep adds the P(Level 1) map and a row per point in
+/// uncertainty.csv (empty where the point does not trim); probabilities lie in [0, 1]
+/// inside their Wilson intervals.
+#[test]
+fn a_sweep_with_uncertainty_maps_the_probability_of_level_1() {
+    let d = tmpdir();
+    let out = p(d.path(), "env");
+    let o = fq(&[
+        "sweep",
+        "data/boxwing.xml",
+        "--alt",
+        "10000:14000:2000m",
+        "--speed",
+        "100:200:50m/s",
+        "--uncertainty",
+        "data/boxwing/uncertainty.toml",
+        "--samples",
+        "40",
+        "--out",
+        &out,
+    ]);
+    assert!(
+        [0, 1].contains(&code(&o)),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let dir = Path::new(&out);
+    assert!(dir.join("p_level1_overall.svg").is_file());
+    let csv = std::fs::read_to_string(dir.join("uncertainty.csv")).unwrap();
+    let pts = std::fs::read_to_string(dir.join("points.csv")).unwrap();
+    let status: Vec<String> = pts
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(6).unwrap().to_string())
+        .collect();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows.len(), 9);
+    assert!(
+        status.iter().any(|s| s != "converged"),
+        "the stall corner is in the grid"
+    );
+    for (r, st) in rows.iter().zip(&status) {
+        if st == "converged" {
+            assert_eq!(r[4], "40");
+            let (p, lo, hi): (f64, f64, f64) = (
+                r[6].parse().unwrap(),
+                r[7].parse().unwrap(),
+                r[8].parse().unwrap(),
+            );
+            assert!((0.0..=1.0).contains(&p) && lo <= p && p <= hi, "{r:?}");
+        } else {
+            assert!(r[4].is_empty() && r[6].is_empty(), "{r:?}");
+        }
+    }
+}

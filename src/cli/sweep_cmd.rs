@@ -95,6 +95,16 @@ pub struct SweepRunArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Uncertain inputs (TOML, as `fq assess --uncertainty`): adds a P(Level 1) map and
+    /// uncertainty.csv, from --samples samples at every trimmed point.
+    #[arg(long)]
+    pub uncertainty: Option<PathBuf>,
+    /// Samples per point with --uncertainty.
+    #[arg(long, default_value_t = 200)]
+    pub samples: usize,
+    /// Random seed with --uncertainty.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
 }
 
 fn usage(m: impl Into<String>) -> crate::Error {
@@ -247,6 +257,20 @@ fn run_sweep(r: &SweepRunArgs, raw_args: &[OsString]) -> crate::Result<i32> {
         ));
     }
     let g = grid::parse(alt, speed, r.force).map_err(usage)?;
+    let unc = match &r.uncertainty {
+        Some(p) => {
+            if r.shard.is_some() {
+                return Err(usage(
+                    "--uncertainty with --shard is not supported yet: run the sweep unsharded",
+                ));
+            }
+            if r.samples == 0 || r.samples > 1_000_000 {
+                return Err(usage("--samples must be between 1 and 1 000 000"));
+            }
+            Some(crate::uncertainty::UncertaintySpec::load(p)?)
+        }
+        None => None,
+    };
     let shard = r.shard.as_deref().map(parse_shard).transpose()?;
     let criteria = match &r.criteria {
         Some(p) => CriteriaSet::load(p)?,
@@ -367,11 +391,25 @@ fn run_sweep(r: &SweepRunArgs, raw_args: &[OsString]) -> crate::Result<i32> {
         }
         let t_compute = started.elapsed();
         let s = sweep::finish(raw, &criteria)?;
+        let su = match &unc {
+            Some(u) => Some(sweep_uncertainty(
+                &s,
+                &ac,
+                ctx.gravity,
+                &base,
+                &criteria,
+                &req,
+                u,
+                r,
+                &pool,
+            )?),
+            None => None,
+        };
         let t_finish = started.elapsed();
         any_trimmed |= s.n_trimmed() > 0;
         worst = worst.max(s.worst_level());
         lines.push(summary_line(&s));
-        for (name, bytes) in output::files(&s, &criteria) {
+        for (name, bytes) in output::files_with(&s, &criteria, su.as_ref()) {
             files.push((format!("{prefix}{name}"), bytes));
         }
         if std::env::var_os("FQ_SWEEP_TIMING").is_some() {
@@ -515,4 +553,49 @@ fn merge(m: &MergeArgs) -> crate::Result<i32> {
     println!("{}", summary_line(&s));
     println!("wrote {} ({} files)", m.out.display(), files.len());
     exit_code(s.n_trimmed() > 0, s.worst_level(), require)
+}
+
+/// Run the uncertainty study at every trimmed point of a sweep.
+#[allow(clippy::too_many_arguments)]
+fn sweep_uncertainty(
+    s: &sweep::Sweep,
+    ac: &crate::model::Aircraft,
+    gravity: crate::eom::Gravity,
+    base: &TrimSpec,
+    criteria: &CriteriaSet,
+    req: &ClassRequest,
+    u: &crate::uncertainty::UncertaintySpec,
+    r: &SweepRunArgs,
+    pool: &rayon::ThreadPool,
+) -> crate::Result<output::SweepUncertainty> {
+    let g = &s.meta.grid;
+    let mut points = Vec::with_capacity(s.points.len());
+    for p in &s.points {
+        if p.assessment.is_none() {
+            points.push(None);
+            continue;
+        }
+        let mut spec = base.clone();
+        spec.altitude = g.altitude.values_si[p.raw.i_alt];
+        spec.speed = g.speed_spec(p.raw.i_speed);
+        let st = pool.install(|| {
+            crate::uncertainty::run(
+                ac,
+                gravity,
+                &spec,
+                criteria,
+                req,
+                u.clone(),
+                r.samples,
+                r.seed,
+            )
+        });
+        points.push(st.ok().map(|st| crate::uncertainty::output::summary(&st)));
+    }
+    Ok(output::SweepUncertainty {
+        file: u.file.clone(),
+        samples: r.samples,
+        seed: r.seed,
+        points,
+    })
 }

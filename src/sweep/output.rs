@@ -701,10 +701,121 @@ pub fn index_html(s: &Sweep, maps: &[MapFile]) -> String {
 
 /// All files of a finished sweep: (name, bytes).
 pub fn files(s: &Sweep, criteria: &CriteriaSet) -> Vec<(String, Vec<u8>)> {
-    let ((maps, csv), json) = rayon::join(
+    files_with(s, criteria, None)
+}
+
+/// The probability of Level 1 at every point of a sweep, from an uncertainty study run at
+/// each trimmed point (`fq sweep --uncertainty`).
+#[derive(Debug, Clone)]
+pub struct SweepUncertainty {
+    /// The uncertainty file.
+    pub file: String,
+    /// Samples per point.
+    pub samples: usize,
+    /// Seed.
+    pub seed: u64,
+    /// Per point (None where the nominal point did not trim): the summary.
+    pub points: Vec<Option<crate::uncertainty::output::Summary>>,
+}
+
+fn uncertainty_csv(s: &Sweep, u: &SweepUncertainty) -> String {
+    let ids: Vec<String> = u
+        .points
+        .iter()
+        .flatten()
+        .next()
+        .map(|x| x.requirements.iter().map(|r| r.id.clone()).collect())
+        .unwrap_or_default();
+    let mut out = String::from("index,alt_m,tas_m_s,mach,samples,graded");
+    for id in &ids {
+        let _ = write!(out, ",{id}_p1,{id}_p1_low,{id}_p1_high");
+    }
+    out.push('\n');
+    for (p, x) in s.points.iter().zip(&u.points) {
+        let _ = write!(
+            out,
+            "{},{},{},{}",
+            p.raw.index, p.raw.altitude_m, p.raw.tas_m_s, p.raw.mach
+        );
+        match x {
+            Some(x) => {
+                let _ = write!(out, ",{},{}", x.samples, x.graded);
+                for id in &ids {
+                    match x.requirements.iter().find(|r| &r.id == id) {
+                        Some(r) => {
+                            let q = r.p_level[0];
+                            let _ = write!(out, ",{},{},{}", num(Some(q.p)), q.low, q.high);
+                        }
+                        None => out.push_str(",,,"),
+                    }
+                }
+            }
+            None => {
+                out.push_str(",,");
+                for _ in &ids {
+                    out.push_str(",,,");
+                }
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// As [`files`], with the P(Level 1) map and table when `u` is given.
+pub fn files_with(
+    s: &Sweep,
+    criteria: &CriteriaSet,
+    u: Option<&SweepUncertainty>,
+) -> Vec<(String, Vec<u8>)> {
+    let ((mut maps, csv), json) = rayon::join(
         || rayon::join(|| maps(s, criteria), || points_csv(s, criteria)),
         || sweep_json(s, criteria),
     );
+    let mut extra = Vec::new();
+    if let Some(u) = u {
+        let g = map_grid(s);
+        let values: Vec<Option<f64>> = u
+            .points
+            .iter()
+            .map(|x| {
+                x.as_ref()
+                    .and_then(|x| x.requirements.first())
+                    .map(|r| r.p_level[0].p)
+            })
+            .collect();
+        let c = cells(s, |_| Cell::Trimmed {
+            level: None,
+            regime: None,
+        });
+        let b = [
+            Boundary {
+                value: 0.5,
+                label: "P(Level 1) = 0.5".into(),
+            },
+            Boundary {
+                value: 0.95,
+                label: "P(Level 1) = 0.95".into(),
+            },
+        ];
+        let title = format!("{}: probability of Level 1 (overall)", s.meta.model_name);
+        maps.insert(
+            1.min(maps.len()),
+            MapFile {
+                file: "p_level1_overall.svg".into(),
+                svg: maps::contour_map_svg(&g, &title, "P(Level 1)", &values, &c, &b),
+                title,
+                caption: format!(
+                    "The probability that every requirement is at Level 1, from {} samples per trimmed point of the inputs in {} (seed {}); per-requirement probabilities with 95 % Wilson intervals in uncertainty.csv.",
+                    u.samples, u.file, u.seed
+                ),
+            },
+        );
+        extra.push((
+            "uncertainty.csv".to_string(),
+            uncertainty_csv(s, u).into_bytes(),
+        ));
+    }
     let mut f = vec![
         ("points.csv".to_string(), csv.into_bytes()),
         ("sweep.json".to_string(), json.into_bytes()),
@@ -713,6 +824,7 @@ pub fn files(s: &Sweep, criteria: &CriteriaSet) -> Vec<(String, Vec<u8>)> {
     for m in maps {
         f.push((m.file, m.svg.into_bytes()));
     }
+    f.extend(extra);
     f
 }
 

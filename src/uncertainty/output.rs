@@ -222,13 +222,14 @@ pub fn text(study: &Study, s: &Summary) -> String {
             .join(", ")
     );
     out.push_str(&format!(
-        "  {:<26} {:>7}  {:<24} {:<24} {:<24} {:<24} {}\n",
+        "  {:<26} {:>7}  {:<24} {:<24} {:<24} {:<24} {:>8}  {}\n",
         "Requirement",
         "nominal",
         "P(Level 1) [95 % CI]",
         "P(Level 2)",
         "P(Level 3)",
         "P(worse)",
+        "no Level",
         "leading driver (Sobol S1, Spearman)"
     ));
     for r in &s.requirements {
