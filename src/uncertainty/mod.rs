@@ -196,8 +196,7 @@ pub fn perturbed(base: &Aircraft, spec: &UncertaintySpec, x: &[f64]) -> crate::R
     Ok(ac)
 }
 
-fn quantities(r: &pipeline::PointResult) -> [Option<f64>; 7] {
-    let m = &r.modes;
+fn quantities(m: &crate::modes::ModeSet) -> [Option<f64>; 7] {
     let osc = |n: &str| m.get(n).filter(|x| x.is_oscillatory());
     [
         osc("short_period").map(|x| x.zeta),
@@ -268,17 +267,27 @@ fn run_sample(
         s.status = format!("{status}: {reason}");
         return s;
     }
-    match pipeline::analyse_trim(&ctx, t, criteria, req) {
-        Ok(r) => {
+    // linearise, modes and criteria (the static checks are not needed here)
+    let analysed = (|| -> crate::Result<(crate::modes::ModeSet, crate::criteria::Assessment)> {
+        let lin = crate::linearise::linearise(&ctx, &t, &Default::default())?;
+        let m = &ctx.aircraft.metrics;
+        let ms = crate::modes::analyse(&lin, &t, m.wingspan, m.chord)?;
+        let values = pipeline::mode_values(&ms);
+        let (class, category, _) = pipeline::classify(ctx.aircraft, req);
+        let a = crate::criteria::assess_phase(criteria, class, category, req.phase, &values);
+        Ok((ms, a))
+    })();
+    match analysed {
+        Ok((ms, a)) => {
             s.status = "converged".into();
             for (k, id) in ids.iter().enumerate() {
-                if let Some(e) = r.assessment.entries.iter().find(|e| &e.id == id) {
+                if let Some(e) = a.entries.iter().find(|e| &e.id == id) {
                     s.levels[k] = e.level;
                     s.values[k] = e.value.filter(|v| v.is_finite());
                 }
             }
-            s.overall_level = r.assessment.overall_level;
-            s.quantities = quantities(&r);
+            s.overall_level = a.overall_level;
+            s.quantities = quantities(&ms);
         }
         Err(e) => s.status = format!("analysis_failed: {e}"),
     }
@@ -317,6 +326,15 @@ pub fn run(
         .iter()
         .map(|e| e.id.clone())
         .collect();
+    // every sample is graded in the nominal's Class and Category (a sampled mass must not
+    // move the aircraft into another Class)
+    let (class, category, _) = pipeline::classify(base, req);
+    let fixed = ClassRequest {
+        class: Some(class),
+        category: Some(category),
+        phase: req.phase,
+    };
+    let req = &fixed;
     let xs = input_values(&spec, n, seed)?;
     let samples: Vec<Sample> = xs
         .into_par_iter()

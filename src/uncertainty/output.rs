@@ -396,7 +396,7 @@ pub fn histogram_svg(study: &Study, criteria: &CriteriaSet, q: usize) -> Result<
                 )))
                 .map_err(de)?;
         }
-        let nom = super::quantities(&study.nominal)[q];
+        let nom = super::quantities(&study.nominal.modes)[q];
         if let Some(x) = nom.filter(|x| *x >= x0 && *x <= x1) {
             chart
                 .draw_series(LineSeries::new(
