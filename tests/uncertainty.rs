@@ -136,6 +136,32 @@ fn the_same_seed_gives_the_same_numbers_on_any_thread_count() {
     assert_eq!(a.stdout, b.stdout);
     let v: serde_json::Value = serde_json::from_slice(&a.stdout).unwrap();
     assert_eq!(v["schema_version"], "fq-uncertainty/1");
+    // exactly the fields src/report/SCHEMA-uncertainty.md documents
+    let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(|k| k.as_str()).collect();
+    keys.sort();
+    assert_eq!(
+        keys,
+        [
+            "confidence",
+            "fq_version",
+            "nominal_overall_level",
+            "quantity_names",
+            "requirement_ids",
+            "samples",
+            "schema_version",
+            "seed",
+            "specification",
+            "summary"
+        ]
+    );
+    let mut sk: Vec<&str> = v["summary"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(|k| k.as_str())
+        .collect();
+    sk.sort();
+    assert_eq!(sk, ["failures", "graded", "requirements", "samples"]);
     assert_eq!(v["samples"].as_array().unwrap().len(), 300);
     // a different seed gives different samples
     let mut other = args;
