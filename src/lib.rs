@@ -11,8 +11,25 @@
 //!                     eom: one f(x, ẋ, u) shared by trim and linearise
 //! ```
 //!
+//! [`sweep`] runs the chain over an altitude × speed grid (with mode tracking and Level
+//! maps), [`uncertainty`] over sampled models (probability of each Level and its
+//! drivers); [`cli`] is the thin command-line edge. `ARCHITECTURE.md` has the map.
+//!
 //! Units: SI inside (m, kg, s, N, rad); JSBSim's English units are converted at
 //! load and CLI values at the edge. Axes: body x forward, y right, z down.
+//!
+//! ```no_run
+//! use fq::{criteria::CriteriaSet, eom::Context, model::Aircraft, pipeline, trim::TrimSpec};
+//! # fn main() -> fq::Result<()> {
+//! let ac = Aircraft::load(std::path::Path::new("data/boxwing.xml"))?;
+//! let ctx = Context::new(&ac)?;
+//! let spec = TrimSpec::level(12_880.0, fq::units::SpeedSpec::Mach(0.76));
+//! let r = pipeline::assess_point(&ctx, spec, &CriteriaSet::default_mil_f_8785c()?, &Default::default())?;
+//! println!("overall Level {:?}", r.assessment.overall_level);
+//! # Ok(())
+//! # }
+//! ```
+//! (`examples/assess.rs` runs the same and prints the modes and every requirement.)
 #![deny(clippy::float_cmp)]
 
 pub mod atmosphere;
