@@ -632,3 +632,37 @@ fn a_sweep_with_uncertainty_maps_the_probability_of_level_1() {
         }
     }
 }
+
+/// `--matrices` keeps every trimmed point's linear models in sweep.json (A of the full
+/// model is 10 × 10: u v w p q r φ θ ψ h, as in `fq linearise`); without it they are null.
+#[test]
+fn matrices_are_kept_only_when_asked() {
+    let d = tmpdir();
+    let (a, b) = (p(d.path(), "with"), p(d.path(), "without"));
+    for (out, extra) in [(&a, vec!["--matrices"]), (&b, vec![])] {
+        let mut args = vec![
+            "sweep",
+            "data/boxwing.xml",
+            "--alt",
+            "5000m",
+            "--speed",
+            "150:170:20m/s",
+            "--out",
+            out.as_str(),
+        ];
+        args.extend(extra);
+        let o = fq(&args);
+        assert!(
+            [0, 1].contains(&code(&o)),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let w = json(&Path::new(&a).join("sweep.json"));
+    let wo = json(&Path::new(&b).join("sweep.json"));
+    assert_eq!(w["request"]["matrices"], true);
+    let lm = &w["points"][0]["linear_models"];
+    let rows = lm["full"]["a"].as_array().expect("A");
+    assert_eq!(rows.len(), 10);
+    assert!(wo["points"][0]["linear_models"].is_null());
+}
