@@ -20,6 +20,7 @@ pub mod cli;
 pub mod criteria;
 pub mod eom;
 pub mod error;
+pub mod export;
 pub mod linearise;
 pub mod model;
 pub mod modes;

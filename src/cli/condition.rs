@@ -67,6 +67,10 @@ pub struct ConditionArgs {
     /// CG x override, structural frame (aft from the model origin): 16.8m, 640in.
     #[arg(long, allow_hyphen_values = true)]
     pub cg_x: Option<String>,
+    /// Model format: `jsbsim` or `sdsa` (an SDSA TEXT directory or XML file); detected
+    /// when absent (a directory holding aero.cfg, or an XML file with SDSA's `<root>`).
+    #[arg(long, value_enum)]
+    pub format: Option<crate::export::sdsa_read::InputFormat>,
 }
 
 /// Gravity model on the command line.
@@ -247,7 +251,7 @@ pub fn default_ic(model: &Path) -> Option<PathBuf> {
 
 /// Load the model and apply the mass overrides.
 pub fn load_model(args: &ConditionArgs) -> crate::Result<Aircraft> {
-    let mut ac = Aircraft::load(&args.model)?;
+    let mut ac = crate::export::sdsa_read::load_model_file(&args.model, args.format)?;
     let mut points = Vec::new();
     for pm in &args.pointmass {
         let (n, m) = pm

@@ -9,6 +9,7 @@ use std::ffi::OsString;
 pub mod assess_cmd;
 pub mod check;
 pub mod condition;
+pub mod export_cmd;
 pub mod forces;
 pub mod linearise_cmd;
 pub mod sweep_cmd;
@@ -34,8 +35,12 @@ pub struct Cli {
 pub enum Command {
     /// Load a model and print a summary.
     Check {
-        /// JSBSim FDM XML file.
+        /// JSBSim FDM XML file, or an SDSA set (TEXT directory or XML file).
         model: std::path::PathBuf,
+        /// Model format; detected when absent (a directory holding aero.cfg, or an XML
+        /// file whose root is SDSA's `<root>`, is an SDSA set).
+        #[arg(long, value_enum)]
+        format: Option<crate::export::sdsa_read::InputFormat>,
     },
     /// Forces and moments of the model at one state.
     Forces(forces::ForcesArgs),
@@ -54,6 +59,9 @@ pub enum Command {
         after_help = "Example: fq sweep data/boxwing.xml --alt 0:14000:1000m --speed 100:240:10m/s --out envelope\nfq sweep --help lists the options; fq sweep merge DIR... --out DIR joins shards."
     )]
     Sweep(sweep_cmd::SweepArgs),
+    /// Write the model in another tool's input format (SDSA).
+    #[command(subcommand)]
+    Export(export_cmd::ExportWhat),
 }
 
 /// Run fq with these arguments; returns the process exit code.
@@ -78,12 +86,13 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
 
 fn run(cli: Cli, args: &[OsString]) -> crate::Result<i32> {
     match cli.command {
-        Command::Check { model } => check::run(&model),
+        Command::Check { model, format } => check::run(&model, format),
         Command::Forces(a) => forces::run(&a),
         Command::Assess(a) => assess_cmd::run(&a),
         Command::Trim(a) => trim_cmd::run(&a),
         Command::Linearise(a) => linearise_cmd::run(&a),
         Command::Sweep(a) => sweep_cmd::run(&a, args),
+        Command::Export(w) => export_cmd::run(&w),
     }
 }
 

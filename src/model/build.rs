@@ -5,7 +5,7 @@ use super::load::{Builder, engine_prop, resolve_includes};
 use super::mass::MassModel;
 use super::program::{Bin, Expr, Op, Un, compile, edit_distance};
 use super::units::{child_in, triplet};
-use super::xml::{Node, parse_file};
+use super::xml::{Node, parse_file, parse_str};
 use super::{Aircraft, Metrics};
 use crate::error::ModelError;
 use crate::units::{DEG, FT, IN};
@@ -56,7 +56,16 @@ fn unknown_element(node: &Node, parent: &str, known: &[&str]) -> ModelError {
 
 /// Load and compile.
 pub fn build(path: &Path) -> Result<Aircraft, ModelError> {
-    let mut root = parse_file(path)?;
+    build_root(parse_file(path)?, path)
+}
+
+/// Load and compile FDM XML text; `path` names it in errors and sets the directory
+/// includes are searched from.
+pub fn build_str(text: &str, path: &Path) -> Result<Aircraft, ModelError> {
+    build_root(parse_str(text, path)?, path)
+}
+
+fn build_root(mut root: Node, path: &Path) -> Result<Aircraft, ModelError> {
     if root.name != "fdm_config" {
         return Err(root.error(format!(
             "root element is <{}>, expected <fdm_config> (a JSBSim aircraft file)",

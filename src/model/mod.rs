@@ -252,6 +252,20 @@ impl Aircraft {
     pub fn load(path: &Path) -> crate::Result<Aircraft> {
         Ok(build::build(path)?)
     }
+    /// Load JSBSim FDM XML text (for models fq generates, such as the table model of
+    /// an SDSA set); `path` names the text in errors and sets the include directory.
+    pub fn from_xml_str(text: &str, path: &Path) -> crate::Result<Aircraft> {
+        Ok(build::build_str(text, path)?)
+    }
+    /// Each engine's thruster: location in the structural frame (x aft, y right, z up), m,
+    /// and thrust direction, a unit vector in body axes (x fwd, y right, z down).
+    pub fn thrusters(&self) -> Vec<([f64; 3], [f64; 3])> {
+        self.model
+            .engines
+            .iter()
+            .map(|e| (e.loc_in.map(|v| v * crate::units::IN), e.dir))
+            .collect()
+    }
     /// A fresh workspace for [`Aircraft::evaluate`].
     pub fn workspace(&self) -> Workspace {
         let values = self.model.fresh.clone();
