@@ -960,7 +960,9 @@ fn series_of<const N: usize>(
                         None if Some(vi) == zero_i || !has_points => r2.push([0.0; 6]),
                         None => {
                             let v = values[vi];
-                            return Err(table.err(
+                            // located at the first row of that series value
+                            let at = points[k].iter().find(|p| p.0 == v).map(|p| &p.4).unwrap_or(table);
+                            return Err(at.err(
                                 format!(
                                     "no row for {} = {v} at alpha {}, Ma {}: the {file_what} grid is not rectangular",
                                     names[k], grid_alpha[i], grid_mach[j]
@@ -1015,7 +1017,15 @@ fn grid(imp: &Imported) -> crate::Result<Grid> {
         let mut r2 = Vec::new();
         for (j, c) in row.iter().enumerate() {
             r2.push(c.ok_or_else(|| {
-                imp.aero_loc.err(
+                // located at a row of the same alpha and Mach (or alpha), else the table
+                let at = imp
+                    .aero
+                    .iter()
+                    .find(|(r, _)| r[0] == alpha[i] && r[1] == mach[j])
+                    .or_else(|| imp.aero.iter().find(|(r, _)| r[0] == alpha[i]))
+                    .map(|x| &x.1)
+                    .unwrap_or(&imp.aero_loc);
+                at.err(
                     format!(
                         "no base row (beta = q = p = r = 0) at alpha {}, Ma {}: the grid is not rectangular",
                         alpha[i], mach[j]
