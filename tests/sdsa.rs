@@ -46,7 +46,10 @@ fn set_path(dir: &Path, layout: &str, stem: &str) -> PathBuf {
 
 fn analyse(ac: &Aircraft, spec: &TrimSpec) -> (TrimPoint, ModeSet) {
     let ctx = Context::new(ac).unwrap();
-    let t = trim(&ctx, spec.clone()).unwrap().require_converged().unwrap();
+    let t = trim(&ctx, spec.clone())
+        .unwrap()
+        .require_converged()
+        .unwrap();
     let lin = fq::linearise::linearise(&ctx, &t, &fq::linearise::Options::default()).unwrap();
     let m = fq::modes::analyse(&lin, &t, ac.metrics.wingspan, ac.metrics.chord).unwrap();
     (t, m)
@@ -59,12 +62,20 @@ fn round_trip(original: &Aircraft, imported: &Aircraft, spec: &TrimSpec) -> ([f6
     let (t0, m0) = analyse(original, spec);
     let (t1, m1) = analyse(imported, spec);
     let errs = MODES.map(|n| {
-        let a = m0.get(n).unwrap_or_else(|| panic!("original has no {n}")).eigenvalue;
-        let b = m1.get(n).unwrap_or_else(|| panic!("imported set has no {n}")).eigenvalue;
+        let a = m0
+            .get(n)
+            .unwrap_or_else(|| panic!("original has no {n}"))
+            .eigenvalue;
+        let b = m1
+            .get(n)
+            .unwrap_or_else(|| panic!("imported set has no {n}"))
+            .eigenvalue;
         ((a[0] - b[0]).hypot(a[1] - b[1])) / a[0].hypot(a[1])
     });
     let trim = [
-        (t0.evaluation.alpha - t1.evaluation.alpha).abs().to_degrees(),
+        (t0.evaluation.alpha - t1.evaluation.alpha)
+            .abs()
+            .to_degrees(),
         (t0.controls.elevator - t1.controls.elevator).abs(),
         (t0.controls.throttle[0] - t1.controls.throttle[0]).abs(),
     ];
@@ -92,17 +103,32 @@ fn run_case(c: &Case) {
         let (e, t) = round_trip(&original, &imported, &c.spec);
         println!("{} {layout}: interpolation report:\n{report}", c.name);
         for (k, n) in MODES.iter().enumerate() {
-            println!("{} {layout}: {n:<13} relative eigenvalue error {:.2e} (tolerance {:.0e})", c.name, e[k], c.tol_mode[k]);
+            println!(
+                "{} {layout}: {n:<13} relative eigenvalue error {:.2e} (tolerance {:.0e})",
+                c.name, e[k], c.tol_mode[k]
+            );
         }
         println!(
             "{} {layout}: trim alpha {:.2e} deg, elevator {:.2e}, throttle {:.2e}",
             c.name, t[0], t[1], t[2]
         );
         for k in 0..5 {
-            assert!(e[k] <= c.tol_mode[k], "{} {layout} {}: error {:.3e} > {:.1e}", c.name, MODES[k], e[k], c.tol_mode[k]);
+            assert!(
+                e[k] <= c.tol_mode[k],
+                "{} {layout} {}: error {:.3e} > {:.1e}",
+                c.name,
+                MODES[k],
+                e[k],
+                c.tol_mode[k]
+            );
         }
-        for k in 0..3 {
-            assert!(t[k] <= c.tol_trim[k], "{} {layout} trim[{k}]: {:.3e} > {:.1e}", c.name, t[k], c.tol_trim[k]);
+        for (k, (got, tol)) in t.iter().zip(c.tol_trim).enumerate() {
+            let what = ["alpha (deg)", "elevator", "throttle"][k];
+            assert!(
+                *got <= tol,
+                "{} {layout} trim {what}: {got:.3e} > {tol:.1e}",
+                c.name
+            );
         }
         let _ = std::fs::remove_dir_all(&dir);
     }
@@ -142,7 +168,13 @@ fn round_trip_737_text_and_xml() {
         model: root.join("aircraft/737/737.xml"),
         spec: TrimSpec::level(30_000.0 * fq::units::FT, SpeedSpec::Mach(0.78)),
         args: vec![
-            "--alt", "30000ft", "--speed", "0.78M", "--alpha", "-5:20:0.25", "--mach",
+            "--alt",
+            "30000ft",
+            "--speed",
+            "0.78M",
+            "--alpha",
+            "-5:20:0.25",
+            "--mach",
             "0.3,0.5,0.7,0.76,0.77,0.78,0.79,0.8,0.82",
         ],
         tol_mode: [2e-3, 6e-4, 3e-7, 1e-9, 5e-6],
@@ -155,7 +187,8 @@ fn round_trip_737_text_and_xml() {
 /// trim α with zero rates only: the P-factor's change with α and β and the gyroscopic
 /// couple with the body rates are lost, which moves the spiral (the slowest and most
 /// sensitive root) by about a quarter (measured 0.257; a finer β grid leaves it unchanged,
-/// so it is not the tables' interpolation; the c172x's propeller has `<p_factor>10`).
+/// so it is not the tables' interpolation, and `--power-effects` brings it to 5.5e-4:
+/// round_trip_c172x_with_power_effects; the c172x's propeller has `<p_factor>10`).
 /// Measured otherwise: short period 5.2e-4, phugoid 7.1e-3, Dutch roll 1.7e-3, roll
 /// 6e-4; α 2.4e-4°, elevator 8.2e-5, throttle 1.7e-4. Tolerances about 4 times those
 /// (the spiral's 2 times).
@@ -167,9 +200,18 @@ fn round_trip_c172x_text_and_xml() {
     run_case(&Case {
         name: "c172x",
         model: root.join("aircraft/c172x/c172x.xml"),
-        spec: TrimSpec::level(5_000.0 * fq::units::FT, SpeedSpec::Tas(185.0 * fq::units::FT)),
+        spec: TrimSpec::level(
+            5_000.0 * fq::units::FT,
+            SpeedSpec::Tas(185.0 * fq::units::FT),
+        ),
         args: vec![
-            "--alt", "5000ft", "--speed", "185ft/s", "--alpha", "-5:20:0.5", "--mach",
+            "--alt",
+            "5000ft",
+            "--speed",
+            "185ft/s",
+            "--alpha",
+            "-5:20:0.5",
+            "--mach",
             "0.1,0.14,0.16,0.17,0.18,0.2,0.25",
         ],
         tol_mode: [2e-3, 3e-2, 7e-3, 2.5e-3, 0.5],
@@ -184,8 +226,18 @@ fn small_set(name: &str, layout: &str) -> PathBuf {
         name,
         layout,
         &[
-            "--alpha", "0:4:2", "--mach", "0.7,0.8", "--beta=-5,5", "--rates", "0.01",
-            "--elevator", "0.5", "--rudder=-0.5,0.5", "--aileron", "1",
+            "--alpha",
+            "0:4:2",
+            "--mach",
+            "0.7,0.8",
+            "--beta=-5,5",
+            "--rates",
+            "0.01",
+            "--elevator",
+            "0.5",
+            "--rudder=-0.5,0.5",
+            "--aileron",
+            "1",
         ],
     )
 }
@@ -213,8 +265,19 @@ fn table_row_counts_follow_the_formula() {
     // 3 alpha x 2 Mach x (1 elevator + 2 rudder + 1 aileron)
     assert_eq!(rows("aero/ctrl.txt"), 3 * 2 * (1 + 2 + 1));
     let cfg = std::fs::read_to_string(dir.join("aero.cfg")).unwrap();
-    for (k, v) in [("NAlpha", 3), ("NMach", 2), ("Nbeta", 2), ("Nq", 1), ("Np", 1), ("Nr", 1), ("NRudder", 2)] {
-        assert!(cfg.contains(&format!("\n{k} = {v} ")), "{k} = {v} in aero.cfg");
+    for (k, v) in [
+        ("NAlpha", 3),
+        ("NMach", 2),
+        ("Nbeta", 2),
+        ("Nq", 1),
+        ("Np", 1),
+        ("Nr", 1),
+        ("NRudder", 2),
+    ] {
+        assert!(
+            cfg.contains(&format!("\n{k} = {v} ")),
+            "{k} = {v} in aero.cfg"
+        );
     }
     let xdir = small_set("counts-xml", "xml");
     let xml = std::fs::read_to_string(xdir.join("boxwing.xml")).unwrap();
@@ -223,9 +286,24 @@ fn table_row_counts_follow_the_formula() {
     assert_eq!(size("root/Aero/Tables/AeroTable/Table"), "36 12");
     assert_eq!(size("root/Aero/Tables/CtrlTable/Table"), "24 11");
     // every file states its units and conventions in a header comment
-    for f in ["aero.cfg", "gmas.cfg", "power.cfg", "thrust.cfg", "controls.cfg", "landing_gear.cfg", "aero/aero.txt", "aero/ctrl.txt", "aero/alfamax.txt", "aero/Czda_prim_ma.txt", "aero/Cmda_prim_ma.txt"] {
+    for f in [
+        "aero.cfg",
+        "gmas.cfg",
+        "power.cfg",
+        "thrust.cfg",
+        "controls.cfg",
+        "landing_gear.cfg",
+        "aero/aero.txt",
+        "aero/ctrl.txt",
+        "aero/alfamax.txt",
+        "aero/Czda_prim_ma.txt",
+        "aero/Cmda_prim_ma.txt",
+    ] {
         let text = std::fs::read_to_string(dir.join(f)).unwrap();
-        assert!(text.starts_with("# ") && text.contains("Units SI") && text.contains("reference point"), "{f} header");
+        assert!(
+            text.starts_with("# ") && text.contains("Units SI") && text.contains("reference point"),
+            "{f} header"
+        );
     }
     assert!(xml.contains("<!--") && xml.contains("Units SI"));
     let _ = std::fs::remove_dir_all(&dir);
@@ -275,14 +353,22 @@ fn tree(xml: &str) -> Vec<(String, String, String, String)> {
 /// whose product is the count of numbers they hold; char elements `1 N` with N characters.
 #[test]
 fn xml_export_has_the_template_tree() {
-    let template = tree(&std::fs::read_to_string(common::repo("tests/fixtures/sdsa/SDSAEmpty.xml")).unwrap());
+    let template =
+        tree(&std::fs::read_to_string(common::repo("tests/fixtures/sdsa/SDSAEmpty.xml")).unwrap());
     let dir = export(&common::repo("data/boxwing.xml"), "tree", "xml", &[]);
     let xml = std::fs::read_to_string(dir.join("boxwing.xml")).unwrap();
     let got = tree(&xml);
-    assert!(template.len() > 150, "the template has {} elements", template.len());
+    assert!(
+        template.len() > 150,
+        "the template has {} elements",
+        template.len()
+    );
     let data = ["X", "Values", "Table", "EngProp", "Val1", "Val2"];
     for (p, ty, size, _) in &template {
-        let e = got.iter().find(|e| &e.0 == p).unwrap_or_else(|| panic!("no {p} in the export"));
+        let e = got
+            .iter()
+            .find(|e| &e.0 == p)
+            .unwrap_or_else(|| panic!("no {p} in the export"));
         assert_eq!(&e.1, ty, "{p}: type");
         let leaf = p.rsplit('/').next().unwrap();
         let dims: Vec<usize> = e.2.split_whitespace().map(|v| v.parse().unwrap()).collect();
@@ -315,8 +401,18 @@ fn sdsa_empty_template_fails_with_a_located_list_of_what_is_missing() {
     println!("{e}");
     assert_eq!(e.location.file, p);
     assert!(e.location.line > 1);
-    for what in ["Aero/Ref/S", "Aero/Ref/MAC", "Aero/Tables/AeroTable/Table", "Aero/Tables/CtrlTable/Table", "Aero/CZAlphaPrim/X"] {
-        assert!(e.message.contains(what), "the message names {what}: {}", e.message);
+    for what in [
+        "Aero/Ref/S",
+        "Aero/Ref/MAC",
+        "Aero/Tables/AeroTable/Table",
+        "Aero/Tables/CtrlTable/Table",
+        "Aero/CZAlphaPrim/X",
+    ] {
+        assert!(
+            e.message.contains(what),
+            "the message names {what}: {}",
+            e.message
+        );
     }
     assert_eq!(fq(&["check", p.to_str().unwrap()]), 2);
 }
@@ -332,7 +428,17 @@ fn expect_located(dir: &Path, file: &str, line: Option<usize>, needle: &str) {
         assert_eq!(e.location.line, l, "{e}");
     }
     assert!(e.message.contains(needle), "'{needle}' in: {e}");
-    assert_eq!(fq(&["trim", dir.to_str().unwrap(), "--alt", "12880m", "--speed", "0.76M"]), 2);
+    assert_eq!(
+        fq(&[
+            "trim",
+            dir.to_str().unwrap(),
+            "--alt",
+            "12880m",
+            "--speed",
+            "0.76M"
+        ]),
+        2
+    );
 }
 
 fn edit_line(path: &Path, line0: usize, f: impl Fn(&str) -> String) {
@@ -346,7 +452,10 @@ fn edit_line(path: &Path, line0: usize, f: impl Fn(&str) -> String) {
 #[test]
 fn bad_sets_get_located_errors() {
     let good = small_set("bad", "text");
-    assert!(sdsa_read::load(&good).is_ok(), "the untouched small set loads");
+    assert!(
+        sdsa_read::load(&good).is_ok(),
+        "the untouched small set loads"
+    );
     let fresh = |n: &str| {
         let d = tmp(&format!("bad-{n}"));
         copy_dir(&good, &d);
@@ -360,7 +469,9 @@ fn bad_sets_get_located_errors() {
     expect_located(&d, "aero/ctrl.txt", Some(1), "missing file");
     // ragged row: the third data row loses its last cell
     let d = fresh("ragged");
-    edit_line(&d.join(aero), rows[2], |l| l.rsplit_once(' ').unwrap().0.to_string());
+    edit_line(&d.join(aero), rows[2], |l| {
+        l.rsplit_once(' ').unwrap().0.to_string()
+    });
     expect_located(&d, aero, Some(rows[2] + 1), "11 cells, expected 12");
     // non-numeric cell
     let d = fresh("word");
@@ -417,7 +528,15 @@ fn export_refuses_to_overwrite_without_force() {
     let dir = small_set("force", "text");
     let m = common::repo("data/boxwing.xml");
     let args = |force: bool| {
-        let mut a = vec!["export", "sdsa", m.to_str().unwrap(), "--out", dir.to_str().unwrap(), "--alpha", "0:4:2"];
+        let mut a = vec![
+            "export",
+            "sdsa",
+            m.to_str().unwrap(),
+            "--out",
+            dir.to_str().unwrap(),
+            "--alpha",
+            "0:4:2",
+        ];
         if force {
             a.push("--force");
         }
@@ -427,9 +546,16 @@ fn export_refuses_to_overwrite_without_force() {
     assert_eq!(run(args(false)), 2);
     assert_eq!(run(args(true)), 0);
     let cfg = std::fs::read_to_string(dir.join("aero.cfg")).unwrap();
-    assert!(cfg.contains("NMach = 6 "), "the forced export replaced the set");
+    assert!(
+        cfg.contains("NMach = 6 "),
+        "the forced export replaced the set"
+    );
     std::fs::remove_file(dir.join("fq-export.txt")).unwrap();
-    assert_eq!(run(args(true)), 2, "not an fq export: refused even with --force");
+    assert_eq!(
+        run(args(true)),
+        2,
+        "not an fq export: refused even with --force"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -442,7 +568,14 @@ mod mutated {
         B.get_or_init(|| small_set("prop-base", "text"))
     }
 
-    const FILES: [&str; 6] = ["aero/aero.txt", "aero/ctrl.txt", "aero.cfg", "gmas.cfg", "thrust.cfg", "aero/Cmda_prim_ma.txt"];
+    const FILES: [&str; 6] = [
+        "aero/aero.txt",
+        "aero/ctrl.txt",
+        "aero.cfg",
+        "gmas.cfg",
+        "thrust.cfg",
+        "aero/Cmda_prim_ma.txt",
+    ];
     const TOKENS: [&str; 8] = ["NaN", "inf", "-", "1e999", "0", "x", "", "3 4"];
 
     proptest! {
@@ -480,4 +613,38 @@ mod mutated {
             let _ = std::fs::remove_dir_all(&d);
         }
     }
+}
+
+/// The c172x again, with `--power-effects`: the propeller's change of force and moment with
+/// α, β and the rates at the export throttle is folded into the coefficients, and the
+/// spiral that the plain set misses by a quarter (round_trip_c172x_text_and_xml) comes back
+/// within the interpolation error. Measured: short period 8.6e-5 relative, phugoid 4.5e-3
+/// (thrust over Mach and throttle), Dutch roll 3.1e-5, roll 4.8e-8, spiral 5.5e-4; α 1.9e-4°,
+/// elevator 1.2e-5, throttle 1.7e-4. Tolerances about 4 times those.
+#[test]
+fn round_trip_c172x_with_power_effects() {
+    let Some(root) = common::jsbsim_root_or_skip("round_trip_c172x_with_power_effects") else {
+        return;
+    };
+    run_case(&Case {
+        name: "c172x-power",
+        model: root.join("aircraft/c172x/c172x.xml"),
+        spec: TrimSpec::level(
+            5_000.0 * fq::units::FT,
+            SpeedSpec::Tas(185.0 * fq::units::FT),
+        ),
+        args: vec![
+            "--alt",
+            "5000ft",
+            "--speed",
+            "185ft/s",
+            "--alpha",
+            "-5:20:0.5",
+            "--mach",
+            "0.1,0.14,0.16,0.17,0.18,0.2,0.25",
+            "--power-effects",
+        ],
+        tol_mode: [3.5e-4, 2e-2, 1.2e-4, 2e-7, 2.2e-3],
+        tol_trim: [8e-4, 5e-5, 7e-4],
+    });
 }

@@ -17,7 +17,10 @@ const COMMANDS: [(&str, &str); 7] = [
 ];
 
 /// Print the summary; returns the exit code (0) or the load error.
-pub fn run(model: &Path, format: Option<crate::export::sdsa_read::InputFormat>) -> crate::Result<i32> {
+pub fn run(
+    model: &Path,
+    format: Option<crate::export::sdsa_read::InputFormat>,
+) -> crate::Result<i32> {
     let ac = crate::export::sdsa_read::load_model_file(model, format)?;
     print!("{}", summary(&ac));
     Ok(0)

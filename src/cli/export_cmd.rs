@@ -37,17 +37,37 @@ pub struct ExportSdsaArgs {
     #[arg(long, allow_hyphen_values = true, default_value = "-10,-5,-2,2,5,10")]
     pub beta: String,
     /// Non-zero non-dimensional rates (pb/2V, qc/2V, rb/2V), comma-separated; used for q, p and r.
-    #[arg(long, allow_hyphen_values = true, default_value = "-0.02,-0.01,0.01,0.02")]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        default_value = "-0.02,-0.01,0.01,0.02"
+    )]
     pub rates: String,
     /// Non-zero elevator commands (normalised, -1..1), comma-separated.
-    #[arg(long, allow_hyphen_values = true, default_value = "-1,-0.5,-0.25,-0.1,0.1,0.25,0.5,1")]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        default_value = "-1,-0.5,-0.25,-0.1,0.1,0.25,0.5,1"
+    )]
     pub elevator: String,
     /// Non-zero rudder commands (normalised, -1..1).
-    #[arg(long, allow_hyphen_values = true, default_value = "-1,-0.5,-0.25,-0.1,0.1,0.25,0.5,1")]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        default_value = "-1,-0.5,-0.25,-0.1,0.1,0.25,0.5,1"
+    )]
     pub rudder: String,
     /// Non-zero aileron commands (normalised, -1..1).
-    #[arg(long, allow_hyphen_values = true, default_value = "-1,-0.5,-0.25,-0.1,0.1,0.25,0.5,1")]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        default_value = "-1,-0.5,-0.25,-0.1,0.1,0.25,0.5,1"
+    )]
     pub aileron: String,
+    /// Fold the propulsive forces' change with alpha, beta and the rates (propeller normal
+    /// force, P-factor, gyroscopic couple), at the export throttle, into the coefficients.
+    #[arg(long)]
+    pub power_effects: bool,
     /// Replace an existing DIR written by an earlier fq export.
     #[arg(long)]
     pub force: bool,
@@ -94,14 +114,18 @@ pub fn grid(a: &ExportSdsaArgs) -> crate::Result<ExportGrid> {
         elevator: cmds(&a.elevator, "elevator")?,
         rudder: cmds(&a.rudder, "rudder")?,
         aileron: cmds(&a.aileron, "aileron")?,
+        power_effects: a.power_effects,
         ..ExportGrid::default()
     })
 }
 
-/// The files of an export (relative name, bytes), its report, and the warnings.
+/// Files of an export: (path relative to DIR, contents).
+pub type Files = Vec<(String, Vec<u8>)>;
+
+/// The files of an export, the set and its report (with the warnings).
 pub fn export_files(
     a: &ExportSdsaArgs,
-) -> crate::Result<(Vec<(String, Vec<u8>)>, sdsa::SdsaSet, sdsa::ExportReport)> {
+) -> crate::Result<(Files, sdsa::SdsaSet, sdsa::ExportReport)> {
     let g = grid(a)?;
     let ac = condition::load_model(&a.condition)?;
     let (spec, _) = condition::trim_spec(&a.condition, &ac)?;

@@ -28,6 +28,11 @@
 //!   only that engine running, at the trim α; what the engine adds to the moment beyond
 //!   `r × F` at the thruster (propeller torque, P-factor, gyroscopic terms at zero rates)
 //!   is tabulated as a free moment over the same grid.
+//! - With `--power-effects`, the coefficients also hold the change of the propulsive
+//!   force and moment from their value at (trim α, β = 0, zero rates) at the same Mach,
+//!   with the export's throttle: the propeller's normal force and P-factor with α and β,
+//!   its gyroscopic couple with the rates. Off by default (SDSA's tables are
+//!   aerodynamic); on, a propeller aircraft's set reproduces its modes at that throttle.
 //!
 //! # What is reconstructed
 //! The XML layout follows CEASIOMpy's `SDSAEmpty.xml` and writer (element tree, the
@@ -145,6 +150,8 @@ pub struct SdsaSet {
     pub inertia: [f64; 6],
     /// Pilot eye relative to the reference point, body axes, m.
     pub eye: [f64; 3],
+    /// Whether the coefficients hold the propulsive increments (`--power-effects`).
+    pub power_effects: bool,
     /// Flap command the tables were sampled with (0..1).
     pub flaps: f64,
     /// Gear position the tables were sampled with (0 up, 1 down).
@@ -188,6 +195,10 @@ pub struct ExportGrid {
     pub aileron: Vec<f64>,
     /// Throttle breakpoints of the thrust table.
     pub throttle: Vec<f64>,
+    /// Fold the change of the propulsive forces and moments with α, β and the rates
+    /// (propeller normal force, P-factor, gyroscopic couple), at the export throttle and
+    /// relative to the trim α with zero sideslip and rates, into the coefficients.
+    pub power_effects: bool,
 }
 
 impl Default for ExportGrid {
@@ -202,6 +213,7 @@ impl Default for ExportGrid {
             rudder: cmds.clone(),
             aileron: cmds,
             throttle: (0..=20).map(|i| i as f64 / 20.0).collect(),
+            power_effects: false,
         }
     }
 }
@@ -241,14 +253,20 @@ fn usage(m: impl Into<String>) -> crate::Error {
 pub fn parse_range(s: &str, flag: &str) -> crate::Result<Vec<f64>> {
     let p: Vec<&str> = s.split(':').collect();
     let nums: Result<Vec<f64>, _> = p.iter().map(|x| x.trim().parse::<f64>()).collect();
-    let bad = || usage(format!("--{flag} {s}: expected START:STOP:STEP in degrees, e.g. -5:20:1"));
+    let bad = || {
+        usage(format!(
+            "--{flag} {s}: expected START:STOP:STEP in degrees, e.g. -5:20:1"
+        ))
+    };
     let nums = nums.map_err(|_| bad())?;
     if nums.len() != 3 || nums.iter().any(|v| !v.is_finite()) {
         return Err(bad());
     }
     let (a, b, st) = (nums[0], nums[1], nums[2]);
     if st <= 0.0 || b <= a {
-        return Err(usage(format!("--{flag} {s}: STOP must exceed START and STEP be positive")));
+        return Err(usage(format!(
+            "--{flag} {s}: STOP must exceed START and STEP be positive"
+        )));
     }
     let n = ((b - a) / st + 1e-9).floor() as usize;
     if n > 2000 {
@@ -296,6 +314,12 @@ struct Sampler<'a> {
     base: Controls,
     /// CG → reference point, body axes, m.
     r_rp: [f64; 3],
+    /// Fold the propulsive forces' change from (trim α, β = 0, zero rates) into the
+    /// coefficients (`--power-effects`).
+    power: bool,
+    trim_alpha: f64,
+    /// Propulsive force and moment about the CG at (trim α, Mach), per Mach.
+    prop_ref: Vec<(f64, [f64; 3], [f64; 3])>,
 }
 
 /// Sideslip/rates/α̇/β̇ of one sample.
@@ -321,7 +345,7 @@ fn to_body(d_structural: [f64; 3]) -> [f64; 3] {
 }
 
 impl<'a> Sampler<'a> {
-    fn new(ac: &'a Aircraft, altitude: f64, base: Controls) -> Self {
+    fn new(ac: &'a Aircraft, altitude: f64, base: Controls, power: bool, trim_alpha: f64) -> Self {
         let rp = ac.metrics.aero_rp;
         let cg = ac.mass.cg;
         Sampler {
@@ -331,7 +355,22 @@ impl<'a> Sampler<'a> {
             altitude,
             base,
             r_rp: to_body([rp[0] - cg[0], rp[1] - cg[1], rp[2] - cg[2]]),
+            power,
+            trim_alpha,
+            prop_ref: Vec::new(),
         }
+    }
+
+    /// Propulsive force and moment (body axes, about the CG) at the trim α, β = 0 and zero
+    /// rates, at this Mach, with the export's throttle.
+    fn prop_reference(&mut self, mach: f64) -> ([f64; 3], [f64; 3]) {
+        if let Some(r) = self.prop_ref.iter().find(|r| (r.0 - mach).abs() < 1e-12) {
+            return (r.1, r.2);
+        }
+        let (s, _) = self.state(self.trim_alpha, mach, &Extra::default());
+        let ev = self.ac.evaluate(&mut self.ws, &s, &self.base);
+        self.prop_ref.push((mach, ev.prop_force, ev.prop_moment));
+        (ev.prop_force, ev.prop_moment)
     }
 
     fn state(&self, alpha: f64, mach: f64, x: &Extra) -> (AirState, f64) {
@@ -363,9 +402,16 @@ impl<'a> Sampler<'a> {
         c.rudder = x.cmd[1];
         c.aileron = x.cmd[2];
         let ev = self.ac.evaluate(&mut self.ws, &s, &c);
-        let f = ev.aero_force;
+        let (mut f, mut mcg) = (ev.aero_force, ev.aero_moment);
+        if self.power {
+            let (fr, mr) = self.prop_reference(mach);
+            for i in 0..3 {
+                f[i] += ev.prop_force[i] - fr[i];
+                mcg[i] += ev.prop_moment[i] - mr[i];
+            }
+        }
         let rxf = cross(self.r_rp, f);
-        let mrp: [f64; 3] = std::array::from_fn(|i| ev.aero_moment[i] - rxf[i]);
+        let mrp: [f64; 3] = std::array::from_fn(|i| mcg[i] - rxf[i]);
         let beta = x.beta_deg * DEG;
         let (ca, sa, cb, sb) = (alpha.cos(), alpha.sin(), beta.cos(), beta.sin());
         let tw = [
@@ -441,7 +487,7 @@ pub fn sample(
     trim_alpha: f64,
     trim_mach: f64,
 ) -> (SdsaSet, ExportReport) {
-    let mut s = Sampler::new(ac, altitude, base);
+    let mut s = Sampler::new(ac, altitude, base, grid.power_effects, trim_alpha);
     let g = grid;
     let counts = Counts {
         alpha: g.alpha_deg.len(),
@@ -455,7 +501,12 @@ pub fn sample(
         rudder: g.rudder.len(),
     };
     // series: (kind, values); kind 0 beta, 1 q, 2 p, 3 r
-    let series: [(usize, &Vec<f64>); 4] = [(0, &g.beta_deg), (1, &g.rates), (2, &g.rates), (3, &g.rates)];
+    let series: [(usize, &Vec<f64>); 4] = [
+        (0, &g.beta_deg),
+        (1, &g.rates),
+        (2, &g.rates),
+        (3, &g.rates),
+    ];
     let extra = |kind: usize, v: f64| {
         let mut x = Extra::default();
         match kind {
@@ -470,8 +521,8 @@ pub fn sample(
             let mut push = |x: &Extra, s: &mut Sampler| {
                 let c = s.coeffs(a, m, x);
                 aero.push([
-                    a, m, x.beta_deg, x.qpr[0], x.qpr[1], x.qpr[2], c[0], c[1], c[2], c[3],
-                    c[4], c[5],
+                    a, m, x.beta_deg, x.qpr[0], x.qpr[1], x.qpr[2], c[0], c[1], c[2], c[3], c[4],
+                    c[5],
                 ]);
             };
             push(&Extra::default(), &mut s);
@@ -529,16 +580,18 @@ pub fn sample(
         .mach
         .iter()
         .map(|&m| {
-            let mut xa = Extra::default();
-            xa.ad_hat = h;
-            let up = s.coeffs(ta, m, &xa);
-            xa.ad_hat = -h;
-            let dn = s.coeffs(ta, m, &xa);
-            let mut xb = Extra::default();
-            xb.bd_hat = h;
-            let bu = s.coeffs(ta, m, &xb);
-            xb.bd_hat = -h;
-            let bd = s.coeffs(ta, m, &xb);
+            let xa = |v: f64| Extra {
+                ad_hat: v,
+                ..Default::default()
+            };
+            let xb = |v: f64| Extra {
+                bd_hat: v,
+                ..Default::default()
+            };
+            let up = s.coeffs(ta, m, &xa(h));
+            let dn = s.coeffs(ta, m, &xa(-h));
+            let bu = s.coeffs(ta, m, &xb(h));
+            let bd = s.coeffs(ta, m, &xb(-h));
             let d = |u: [f64; 6], l: [f64; 6], i: usize| (u[i] - l[i]) / (2.0 * h);
             [
                 m,
@@ -598,6 +651,7 @@ pub fn sample(
         cg: to_body([cg[0] - rp[0], cg[1] - rp[1], cg[2] - rp[2]]),
         inertia: [j[0][0], j[1][1], j[2][2], -j[0][1], -j[0][2], -j[1][2]],
         eye,
+        power_effects: grid.power_effects,
         flaps: base.flaps,
         gear: base.gear,
         counts,
@@ -740,7 +794,9 @@ fn interpolation_errors(
         }
         let file = if kind < 4 { "aero" } else { "ctrl" };
         out.push(InterpolationError {
-            table: format!("{file} {name} series, over {name} (at the intervals next to 0 near trim)"),
+            table: format!(
+                "{file} {name} series, over {name} (at the intervals next to 0 near trim)"
+            ),
             max_abs: acc,
             near_trim: near,
         });
@@ -812,7 +868,10 @@ fn check_table(t: &crate::model::xml::Node, fname: &str, g: &ExportGrid, out: &m
     let axes: Vec<(String, Vec<f64>)> = match &tab {
         Table::D1 { x, .. } => vec![("row".into(), x.clone())],
         Table::D2 { rows, cols, .. } => {
-            vec![("row".into(), rows.clone()), ("column".into(), cols.clone())]
+            vec![
+                ("row".into(), rows.clone()),
+                ("column".into(), cols.clone()),
+            ]
         }
         Table::Nd { bp, sub } => {
             let mut v = vec![("table".to_string(), bp.clone())];
@@ -823,7 +882,10 @@ fn check_table(t: &crate::model::xml::Node, fname: &str, g: &ExportGrid, out: &m
             v
         }
     };
-    let name = t.attr("name").map(str::to_string).unwrap_or_else(|| fname.to_string());
+    let name = t
+        .attr("name")
+        .map(str::to_string)
+        .unwrap_or_else(|| fname.to_string());
     for (lookup, prop) in &vars {
         let Some((_, bps)) = axes.iter().find(|(l, _)| l == lookup) else {
             continue;
@@ -841,9 +903,13 @@ fn check_table(t: &crate::model::xml::Node, fname: &str, g: &ExportGrid, out: &m
         };
         let (lo, hi) = (grid[0], grid[grid.len() - 1]);
         let inside = |x: f64| x >= lo - 1e-9 && x <= hi + 1e-9;
-        let model_n = bps.iter().map(|b| b * to_grid).filter(|&x| inside(x)).count();
+        let model_n = bps
+            .iter()
+            .map(|b| b * to_grid)
+            .filter(|&x| inside(x))
+            .count();
         let mut grid_n = grid.len();
-        if what == "beta" || what != "alpha" && what != "Mach" {
+        if !matches!(what, "alpha" | "Mach") {
             grid_n += 1; // the base row at 0
         }
         if grid_n < model_n {
@@ -908,14 +974,39 @@ pub fn write_text(set: &SdsaSet) -> Vec<(String, Vec<u8>)> {
     let c = &set.counts;
     let mut files = Vec::new();
     let mut o = header(set, "aero.cfg", "aerodynamic configuration");
-    kv(&mut o, "AeroDataType", "0".into(), "-, as CEASIOMpy's template");
-    kv(&mut o, "AxisSystem", "0".into(), "-, as CEASIOMpy's template (fq: CL CD CY wind axes, moments body axes)");
+    kv(
+        &mut o,
+        "AeroDataType",
+        "0".into(),
+        "-, as CEASIOMpy's template",
+    );
+    kv(
+        &mut o,
+        "AxisSystem",
+        "0".into(),
+        "-, as CEASIOMpy's template (fq: CL CD CY wind axes, moments body axes)",
+    );
     kv(&mut o, "S", num(set.ref_area), "m^2, reference area");
     kv(&mut o, "B", num(set.span), "m, reference span");
     kv(&mut o, "MAC", num(set.chord), "m, mean aerodynamic chord");
-    kv(&mut o, "altitude", num(set.altitude), "m, ISA altitude the tables were sampled at (fq)");
-    kv(&mut o, "ref_point", nums(&set.ref_point), "m, reference point in the source model's structural frame (x aft, y right, z up) (fq)");
-    kv(&mut o, "flaps", num(set.flaps), "-, flap command the tables were sampled with (fq)");
+    kv(
+        &mut o,
+        "altitude",
+        num(set.altitude),
+        "m, ISA altitude the tables were sampled at (fq)",
+    );
+    kv(
+        &mut o,
+        "ref_point",
+        nums(&set.ref_point),
+        "m, reference point in the source model's structural frame (x aft, y right, z up) (fq)",
+    );
+    kv(
+        &mut o,
+        "flaps",
+        num(set.flaps),
+        "-, flap command the tables were sampled with (fq)",
+    );
     for (k, v) in [
         ("NAlpha", c.alpha),
         ("NMach", c.mach),
@@ -927,11 +1018,26 @@ pub fn write_text(set: &SdsaSet) -> Vec<(String, Vec<u8>)> {
         ("NAileron", c.aileron),
         ("NRudder", c.rudder),
     ] {
-        kv(&mut o, k, v.to_string(), "-, number of values in the tables (beta and rates: non-zero values)");
+        kv(
+            &mut o,
+            k,
+            v.to_string(),
+            "-, number of values in the tables (beta and rates: non-zero values)",
+        );
     }
-    kv(&mut o, "GEffect", "0 0 0".into(), "Status, H m, DelCLift: ground effect off (not exported)");
+    kv(
+        &mut o,
+        "GEffect",
+        "0 0 0".into(),
+        "Status, H m, DelCLift: ground effect off (not exported)",
+    );
     for k in ["Flaps1", "Flaps2", "AirBrake", "LandGear"] {
-        kv(&mut o, k, "0 0 0 0 0".into(), "DelCoeff increments: not exported (zero)");
+        kv(
+            &mut o,
+            k,
+            "0 0 0 0 0".into(),
+            "DelCoeff increments: not exported (zero)",
+        );
     }
     files.push(("aero.cfg".to_string(), o.into_bytes()));
 
@@ -946,12 +1052,19 @@ pub fn write_text(set: &SdsaSet) -> Vec<(String, Vec<u8>)> {
     }
     files.push(("aero/aero.txt".into(), o.into_bytes()));
 
-    let mut o = header(set, "aero/ctrl.txt", "coefficients with control commands (totals)");
+    let mut o = header(
+        set,
+        "aero/ctrl.txt",
+        "coefficients with control commands (totals)",
+    );
     let _ = writeln!(
         o,
         "# Rows: for each alpha, for each Mach: elevator, rudder, aileron varied one at a time (the others 0)."
     );
-    let _ = writeln!(o, "# alpha(deg) Ma elevator rudder aileron (commands -1..1)  CL CD Cm CY Cl Cn");
+    let _ = writeln!(
+        o,
+        "# alpha(deg) Ma elevator rudder aileron (commands -1..1)  CL CD Cm CY Cl Cn"
+    );
     for r in &set.ctrl {
         let _ = writeln!(o, "{}", nums(r));
     }
@@ -973,27 +1086,83 @@ pub fn write_text(set: &SdsaSet) -> Vec<(String, Vec<u8>)> {
         set.alpha_max.len(),
     ));
     let prim_files = [
-        ("aero/Czda_prim_ma.txt", "dCL/d(alphadot c/2V), lift positive (seed 004's C_L_alphadot)", "CL_alphadot^", 1),
-        ("aero/Cxda_prim_ma.txt", "dCD/d(alphadot c/2V) (fq)", "CD_alphadot^", 2),
-        ("aero/Cmda_prim_ma.txt", "dCm/d(alphadot c/2V)", "Cm_alphadot^", 3),
-        ("aero/Cydb_prim_ma.txt", "dCY/d(betadot b/2V) (fq)", "CY_betadot^", 4),
-        ("aero/Cldb_prim_ma.txt", "dCl/d(betadot b/2V) (fq)", "Cl_betadot^", 5),
-        ("aero/Cndb_prim_ma.txt", "dCn/d(betadot b/2V) (fq)", "Cn_betadot^", 6),
+        (
+            "aero/Czda_prim_ma.txt",
+            "dCL/d(alphadot c/2V), lift positive (seed 004's C_L_alphadot)",
+            "CL_alphadot^",
+            1,
+        ),
+        (
+            "aero/Cxda_prim_ma.txt",
+            "dCD/d(alphadot c/2V) (fq)",
+            "CD_alphadot^",
+            2,
+        ),
+        (
+            "aero/Cmda_prim_ma.txt",
+            "dCm/d(alphadot c/2V)",
+            "Cm_alphadot^",
+            3,
+        ),
+        (
+            "aero/Cydb_prim_ma.txt",
+            "dCY/d(betadot b/2V) (fq)",
+            "CY_betadot^",
+            4,
+        ),
+        (
+            "aero/Cldb_prim_ma.txt",
+            "dCl/d(betadot b/2V) (fq)",
+            "Cl_betadot^",
+            5,
+        ),
+        (
+            "aero/Cndb_prim_ma.txt",
+            "dCn/d(betadot b/2V) (fq)",
+            "Cn_betadot^",
+            6,
+        ),
     ];
     for (f, what, col, k) in prim_files {
-        files.push(one_d(f, what, col, &|i| [set.prim[i][0], set.prim[i][k]], set.prim.len()));
+        files.push(one_d(
+            f,
+            what,
+            col,
+            &|i| [set.prim[i][0], set.prim[i][k]],
+            set.prim.len(),
+        ));
     }
 
     let mut o = header(set, "gmas.cfg", "mass and inertia");
     kv(&mut o, "NConfig", "1".into(), "-, mass configurations");
     kv(&mut o, "mass", num(set.mass), "kg");
-    kv(&mut o, "cg", nums(&set.cg), "m, CG minus reference point, body axes (x fwd, y right, z down)");
+    kv(
+        &mut o,
+        "cg",
+        nums(&set.cg),
+        "m, CG minus reference point, body axes (x fwd, y right, z down)",
+    );
     let names = ["Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"];
     for (k, v) in names.iter().zip(set.inertia) {
-        kv(&mut o, k, num(v), "kg m^2, about the CG, body axes; products are +integral(x y dm) etc.");
+        kv(
+            &mut o,
+            k,
+            num(v),
+            "kg m^2, about the CG, body axes; products are +integral(x y dm) etc.",
+        );
     }
-    kv(&mut o, "PilotEye", nums(&set.eye), "m, pilot eye minus reference point, body axes");
-    kv(&mut o, "NPts", "0".into(), "-, collision points (not exported)");
+    kv(
+        &mut o,
+        "PilotEye",
+        nums(&set.eye),
+        "m, pilot eye minus reference point, body axes",
+    );
+    kv(
+        &mut o,
+        "NPts",
+        "0".into(),
+        "-, collision points (not exported)",
+    );
     files.push(("gmas.cfg".into(), o.into_bytes()));
 
     let mut o = header(set, "controls.cfg", "control surfaces");
@@ -1006,12 +1175,27 @@ pub fn write_text(set: &SdsaSet) -> Vec<(String, Vec<u8>)> {
             "deg, surface deflection at command -1 and +1 as the model's FCS gives it (nan: no position property); the tables use commands",
         );
     }
-    kv(&mut o, "SAS", "0 0 0 0 0 0 0 0 0".into(), "K_q K_p K_r Tau_q Tau_p Tau_r Range_E Range_A Range_R: no SAS (the model's static FCS is in the tables)");
+    kv(
+        &mut o,
+        "SAS",
+        "0 0 0 0 0 0 0 0 0".into(),
+        "K_q K_p K_r Tau_q Tau_p Tau_r Range_E Range_A Range_R: no SAS (the model's static FCS is in the tables)",
+    );
     files.push(("controls.cfg".into(), o.into_bytes()));
 
     let mut o = header(set, "landing_gear.cfg", "landing gear");
-    kv(&mut o, "NWheels", "0".into(), "-, wheels (fq does not model ground reactions: not exported)");
-    kv(&mut o, "gear", num(set.gear), "-, gear position the tables were sampled with (0 up, 1 down) (fq)");
+    kv(
+        &mut o,
+        "NWheels",
+        "0".into(),
+        "-, wheels (fq does not model ground reactions: not exported)",
+    );
+    kv(
+        &mut o,
+        "gear",
+        num(set.gear),
+        "-, gear position the tables were sampled with (0 up, 1 down) (fq)",
+    );
     files.push(("landing_gear.cfg".into(), o.into_bytes()));
 
     let mut o = header(set, "power.cfg", "power units");
@@ -1027,17 +1211,31 @@ pub fn write_text(set: &SdsaSet) -> Vec<(String, Vec<u8>)> {
     }
     files.push(("power.cfg".into(), o.into_bytes()));
 
-    let mut o = header(set, "thrust.cfg", "thrust of each engine over Mach and throttle");
+    let mut o = header(
+        set,
+        "thrust.cfg",
+        "thrust of each engine over Mach and throttle",
+    );
     kv(&mut o, "Dim", "2".into(), "-, table dimension");
     kv(&mut o, "par1", "0".into(), "-, first variable: 0 = Mach");
-    kv(&mut o, "par2", "1".into(), "-, second variable: fq's code 1 = throttle (0..1), at the set's altitude");
+    kv(
+        &mut o,
+        "par2",
+        "1".into(),
+        "-, second variable: fq's code 1 = throttle (0..1), at the set's altitude",
+    );
     kv(&mut o, "Npar1", set.thrust_mach.len().to_string(), "-");
     kv(&mut o, "Npar2", set.thrust_throttle.len().to_string(), "-");
     kv(&mut o, "Val1", nums(&set.thrust_mach), "Mach");
     kv(&mut o, "Val2", nums(&set.thrust_throttle), "throttle");
     for (i, e) in set.engines.iter().enumerate() {
         for (t, row) in e.thrust.iter().enumerate() {
-            kv(&mut o, &format!("thrust.{}.{}", i + 1, t + 1), nums(row), "N along the thrust line, at throttle Val2[j], over Val1");
+            kv(
+                &mut o,
+                &format!("thrust.{}.{}", i + 1, t + 1),
+                nums(row),
+                "N along the thrust line, at throttle Val2[j], over Val1",
+            );
         }
         for (a, ax) in ["x", "y", "z"].iter().enumerate() {
             for (t, row) in e.moment[a].iter().enumerate() {
@@ -1067,7 +1265,10 @@ fn xdouble(o: &mut String, ind: usize, name: &str, rows: usize, cols: usize, v: 
 
 fn xchar(o: &mut String, ind: usize, name: &str, s: &str) {
     let pad = " ".repeat(ind);
-    let esc = s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+    let esc = s
+        .replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;");
     let _ = writeln!(
         o,
         "{pad}<{name} idx=\"1\" type=\"char\" size=\"1 {}\">{esc}</{name}>",
@@ -1076,7 +1277,11 @@ fn xchar(o: &mut String, ind: usize, name: &str, s: &str) {
 }
 
 fn xopen(o: &mut String, ind: usize, name: &str) {
-    let _ = writeln!(o, "{}<{name} idx=\"1\" type=\"struct\" size=\"1 1\">", " ".repeat(ind));
+    let _ = writeln!(
+        o,
+        "{}<{name} idx=\"1\" type=\"struct\" size=\"1 1\">",
+        " ".repeat(ind)
+    );
 }
 
 fn xclose(o: &mut String, ind: usize, name: &str) {
@@ -1106,7 +1311,11 @@ pub fn write_xml(set: &SdsaSet) -> Vec<u8> {
     let c = &set.counts;
     let mut o = String::new();
     let _ = writeln!(o, "<?xml version=\"1.0\"?>");
-    let h = header(set, "SDSA XML input", "the layout of CEASIOMpy's SDSAEmpty.xml");
+    let h = header(
+        set,
+        "SDSA XML input",
+        "the layout of CEASIOMpy's SDSAEmpty.xml",
+    );
     let _ = writeln!(o, "<!--");
     for l in h.lines() {
         let _ = writeln!(o, "  {}", l.trim_start_matches("# ").replace("--", "-"));
@@ -1115,8 +1324,17 @@ pub fn write_xml(set: &SdsaSet) -> Vec<u8> {
         o,
         "  Tables are column-major (MATLAB V(:)); AeroTable rows in CEASIOMpy's order (for each Mach: base alpha sweep,\n  then beta, q, p, r blocks); columns alpha Ma beta q^ p^ r^ CL CD Cm CY Cl Cn. AlphaMax in rad.\n  Prim derivatives non-dimensional: CZAlphaPrim = -dCL/d(alphadot c/2V), CXAlphaPrim = -dCD/d(alphadot c/2V),\n  CMAlphaPrim = dCm/d(alphadot c/2V), C[YLN]BetaPrim per betadot b/2V. Masses/Table: m, CG minus reference\n  point (body x y z), Ixx Iyy Izz Ixy Ixz Iyz. EngProp: x y z (body, from the reference point), pitch, yaw deg,\n  then 6 zeros. Thrust: par1 0 = Mach, par2 1 = throttle (fq), Table(throttle, Mach) N of each engine;\n  PowerUnit/EngineN (fq) holds each engine's own thrust and free moment tables."
     );
+    if set.power_effects {
+        let _ = writeln!(
+            o,
+            "  The coefficients include the propulsive forces' change with alpha, beta and rates at the export throttle."
+        );
+    }
     let _ = writeln!(o, "-->");
-    let _ = writeln!(o, "<root xml_tb_version=\"3.2.1\" idx=\"1\" type=\"struct\" size=\"1 1\">");
+    let _ = writeln!(
+        o,
+        "<root xml_tb_version=\"3.2.1\" idx=\"1\" type=\"struct\" size=\"1 1\">"
+    );
     xopen(&mut o, 2, "Aero");
     xdouble(&mut o, 4, "AeroDataType", 1, 1, &[0.0]);
     let mach: Vec<f64> = set.prim.iter().map(|p| p[0]).collect();
@@ -1192,7 +1410,12 @@ pub fn write_xml(set: &SdsaSet) -> Vec<u8> {
     xdouble(&mut o, 6, "B", 1, 1, &[set.span]);
     xdouble(&mut o, 6, "MAC", 1, 1, &[set.chord]);
     xclose(&mut o, 4, "Ref");
-    xchar(&mut o, 4, "Info", &format!("fq: {} at {} m", set.name, num(set.altitude)));
+    xchar(
+        &mut o,
+        4,
+        "Info",
+        &format!("fq: {} at {} m", set.name, num(set.altitude)),
+    );
     xdouble(&mut o, 4, "AxisSystem", 1, 1, &[0.0]);
     xclose(&mut o, 2, "Aero");
     xopen(&mut o, 2, "GeoMass");
@@ -1224,12 +1447,21 @@ pub fn write_xml(set: &SdsaSet) -> Vec<u8> {
     }
     xopen(&mut o, 4, "FCS");
     xopen(&mut o, 6, "SAS");
-    for k in ["K_q", "K_p", "K_r", "Tau_q", "Tau_p", "Tau_r", "Range_E", "Range_A", "Range_R"] {
+    for k in [
+        "K_q", "K_p", "K_r", "Tau_q", "Tau_p", "Tau_r", "Range_E", "Range_A", "Range_R",
+    ] {
         xdouble(&mut o, 8, k, 1, 1, &[0.0]);
     }
     xclose(&mut o, 6, "SAS");
     xopen(&mut o, 6, "Actuator");
-    for (k, v) in [("K_e", 1.0), ("K_a", 1.0), ("K_r", 1.0), ("Tau_e", 0.0), ("Tau_a", 0.0), ("Tau_r", 0.0)] {
+    for (k, v) in [
+        ("K_e", 1.0),
+        ("K_a", 1.0),
+        ("K_r", 1.0),
+        ("Tau_e", 0.0),
+        ("Tau_a", 0.0),
+        ("Tau_r", 0.0),
+    ] {
         xdouble(&mut o, 8, k, 1, 1, &[v]);
     }
     xclose(&mut o, 6, "Actuator");
@@ -1265,7 +1497,7 @@ pub fn write_xml(set: &SdsaSet) -> Vec<u8> {
     let table_cm = |t: &Vec<Vec<f64>>| -> Vec<f64> {
         let mut v = Vec::with_capacity(nm * nt);
         for j in 0..nm {
-            v.extend((0..nt).map(|i| t[i][j]));
+            v.extend(t.iter().take(nt).map(|row| row[j]));
         }
         v
     };
@@ -1283,7 +1515,11 @@ pub fn write_xml(set: &SdsaSet) -> Vec<u8> {
         xclose(o, 4, name);
     };
     let empty = vec![vec![0.0; nm]; nt];
-    thrust_struct(&mut o, "Thrust", set.engines.first().map(|e| &e.thrust).unwrap_or(&empty));
+    thrust_struct(
+        &mut o,
+        "Thrust",
+        set.engines.first().map(|e| &e.thrust).unwrap_or(&empty),
+    );
     xdouble(&mut o, 4, "Status", 1, 1, &[1.0]);
     for (i, e) in set.engines.iter().enumerate() {
         let name = format!("Engine{}", i + 1);
@@ -1307,7 +1543,10 @@ pub fn write_xml(set: &SdsaSet) -> Vec<u8> {
 /// The export report as text (the file `fq-export.txt` of a set, and what the CLI prints).
 pub fn report_text(set: &SdsaSet, rep: &ExportReport) -> String {
     let mut o = String::new();
-    let _ = writeln!(o, "# fq-export.txt: what fq export sdsa sampled and how well the tables interpolate the model");
+    let _ = writeln!(
+        o,
+        "# fq-export.txt: what fq export sdsa sampled and how well the tables interpolate the model"
+    );
     let _ = writeln!(
         o,
         "model {}, altitude {} m, derivatives and thrust at alpha {:.4} deg, export Mach {:.4}",
@@ -1316,11 +1555,26 @@ pub fn report_text(set: &SdsaSet, rep: &ExportReport) -> String {
         rep.trim_alpha / DEG,
         rep.trim_mach
     );
+    let _ = writeln!(
+        o,
+        "power effects in the coefficients (--power-effects): {}",
+        if set.power_effects { "yes" } else { "no" }
+    );
     let c = &set.counts;
     let _ = writeln!(
         o,
         "grid: NAlpha {} NMach {} Nbeta {} Nq {} Np {} Nr {} -> {} aero rows; NElevator {} NRudder {} NAileron {} -> {} ctrl rows",
-        c.alpha, c.mach, c.beta, c.q, c.p, c.r, c.aero_rows(), c.elevator, c.rudder, c.aileron, c.ctrl_rows()
+        c.alpha,
+        c.mach,
+        c.beta,
+        c.q,
+        c.p,
+        c.r,
+        c.aero_rows(),
+        c.elevator,
+        c.rudder,
+        c.aileron,
+        c.ctrl_rows()
     );
     let _ = writeln!(
         o,
@@ -1328,8 +1582,19 @@ pub fn report_text(set: &SdsaSet, rep: &ExportReport) -> String {
     );
     let _ = writeln!(o, "  {:<70} {}", "table", COEFFS.join("        "));
     for e in &rep.errors {
-        let f = |v: &[f64; 6]| v.iter().map(|x| format!("{x:9.2e}")).collect::<Vec<_>>().join(" ");
-        let _ = writeln!(o, "  {:<70} {} | {}", e.table, f(&e.max_abs), f(&e.near_trim));
+        let f = |v: &[f64; 6]| {
+            v.iter()
+                .map(|x| format!("{x:9.2e}"))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        let _ = writeln!(
+            o,
+            "  {:<70} {} | {}",
+            e.table,
+            f(&e.max_abs),
+            f(&e.near_trim)
+        );
     }
     for w in &rep.warnings {
         let _ = writeln!(o, "warning: {w}");

@@ -189,7 +189,10 @@ struct Cfg {
 fn read_file(path: &Path, why: &str) -> crate::Result<String> {
     match std::fs::read(path) {
         Ok(b) => String::from_utf8(b).map_err(|_| {
-            Loc::new(path, 1, "").err("not UTF-8 text", "write the file as plain ASCII or UTF-8 text")
+            Loc::new(path, 1, "").err(
+                "not UTF-8 text",
+                "write the file as plain ASCII or UTF-8 text",
+            )
         }),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(Loc::new(path, 1, "").err(
             format!("missing file: the SDSA TEXT set needs it ({why})"),
@@ -270,7 +273,10 @@ fn parse_cell(t: &str, loc: &Loc) -> crate::Result<f64> {
             format!("'{t}' is not a finite number"),
             "NaN and infinities are not allowed; give the value or leave the point out of the grid",
         )),
-        Err(_) => Err(loc.err(format!("'{t}' is not a number"), "cells are numbers separated by spaces")),
+        Err(_) => Err(loc.err(
+            format!("'{t}' is not a number"),
+            "cells are numbers separated by spaces",
+        )),
     }
 }
 
@@ -301,7 +307,11 @@ fn read_rows<const N: usize>(
         }
         if toks.len() != N {
             return Err(loc.err(
-                format!("the row has {} cells, expected {N} ({})", toks.len(), columns.join(" ")),
+                format!(
+                    "the row has {} cells, expected {N} ({})",
+                    toks.len(),
+                    columns.join(" ")
+                ),
                 "every row holds the full state and all six coefficients",
             ));
         }
@@ -361,7 +371,17 @@ pub fn read_text(dir: &Path) -> crate::Result<Imported> {
     if let Some(rp) = aero.nums_opt("ref_point", 3, "m, structural frame")? {
         imp.ref_point = [rp[0], rp[1], rp[2]];
     }
-    let keys = ["NAlpha", "NMach", "Nbeta", "Nq", "Np", "Nr", "NElevator", "NAileron", "NRudder"];
+    let keys = [
+        "NAlpha",
+        "NMach",
+        "Nbeta",
+        "Nq",
+        "Np",
+        "Nr",
+        "NElevator",
+        "NAileron",
+        "NRudder",
+    ];
     let mut cv = Vec::new();
     let mut locs = Vec::new();
     for k in keys {
@@ -390,9 +410,14 @@ pub fn read_text(dir: &Path) -> crate::Result<Imported> {
     if imp.mass <= 0.0 {
         return Err(gmas.loc("mass").err("the mass must be positive", ""));
     }
-    let cg = gmas.nums_opt("cg", 3, "m, body axes from the reference point")?.unwrap_or(vec![0.0; 3]);
+    let cg = gmas
+        .nums_opt("cg", 3, "m, body axes from the reference point")?
+        .unwrap_or(vec![0.0; 3]);
     imp.cg = [cg[0], cg[1], cg[2]];
-    for (i, k) in ["Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"].iter().enumerate() {
+    for (i, k) in ["Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"]
+        .iter()
+        .enumerate()
+    {
         imp.inertia[i] = if i < 3 {
             gmas.num(k, "kg m^2")?
         } else {
@@ -422,14 +447,20 @@ pub fn read_text(dir: &Path) -> crate::Result<Imported> {
             imp.prim[k] = read_1d(&p, "an alpha-dot or beta-dot derivative over Mach")?.0;
         }
     }
-    if !dir.join("aero").join("alfamax.txt").is_file() && !dir.join("aero").join("Alfa_max.txt").is_file() {
-        imp.notes.push("no aero/alfamax.txt (alpha max is not used by fq)".into());
+    if !dir.join("aero").join("alfamax.txt").is_file()
+        && !dir.join("aero").join("Alfa_max.txt").is_file()
+    {
+        imp.notes
+            .push("no aero/alfamax.txt (alpha max is not used by fq)".into());
     }
     // engines and thrust
     let ne = power.num("NEng", "number of engines")?;
     if ne < 0.0 || ne.fract() != 0.0 || ne > crate::model::MAX_ENGINES as f64 {
         return Err(power.loc("NEng").err(
-            format!("NEng = {ne} is not an engine count (0..{})", crate::model::MAX_ENGINES),
+            format!(
+                "NEng = {ne} is not an engine count (0..{})",
+                crate::model::MAX_ENGINES
+            ),
             "",
         ));
     }
@@ -437,9 +468,11 @@ pub fn read_text(dir: &Path) -> crate::Result<Imported> {
     if ne > 0 {
         let thrust = Cfg::read(&dir.join("thrust.cfg"), "thrust tables")?;
         let par2 = thrust.num("par2", "second variable code")?;
-        if par2 != 1.0 {
+        if !key_eq(par2, 1.0) {
             return Err(thrust.loc("par2").err(
-                format!("par2 = {par2}: fq reads thrust tables over Mach (par1 0) and throttle (par2 1)"),
+                format!(
+                    "par2 = {par2}: fq reads thrust tables over Mach (par1 0) and throttle (par2 1)"
+                ),
                 "tabulate the thrust of each engine over Mach and throttle",
             ));
         }
@@ -447,7 +480,9 @@ pub fn read_text(dir: &Path) -> crate::Result<Imported> {
         imp.thrust_throttle = thrust.nums("Val2", 0, "throttle breakpoints")?;
         for (k, v) in [("Val1", &imp.thrust_mach), ("Val2", &imp.thrust_throttle)] {
             if v.is_empty() || v.windows(2).any(|w| w[0] >= w[1]) {
-                return Err(thrust.loc(k).err(format!("{k} must be increasing and not empty"), ""));
+                return Err(thrust
+                    .loc(k)
+                    .err(format!("{k} must be increasing and not empty"), ""));
             }
         }
         let (nm, nt) = (imp.thrust_mach.len(), imp.thrust_throttle.len());
@@ -467,7 +502,11 @@ pub fn read_text(dir: &Path) -> crate::Result<Imported> {
                 Ok(out)
             };
             let th = tab("thrust", true)?;
-            let moment = [tab("moment_x", false)?, tab("moment_y", false)?, tab("moment_z", false)?];
+            let moment = [
+                tab("moment_x", false)?,
+                tab("moment_y", false)?,
+                tab("moment_z", false)?,
+            ];
             imp.engines.push(SdsaEngine {
                 pos: [g[0], g[1], g[2]],
                 pitch_yaw_deg: [g[3], g[4]],
@@ -516,7 +555,10 @@ fn parse_xml_tree(path: &Path) -> crate::Result<El> {
     let mut reader = quick_xml::Reader::from_str(&text);
     let mut stack: Vec<El> = Vec::new();
     let mut root: Option<El> = None;
-    let open = |s: &quick_xml::events::BytesStart, line: usize, parent: Option<&El>| -> crate::Result<El> {
+    let open = |s: &quick_xml::events::BytesStart,
+                line: usize,
+                parent: Option<&El>|
+     -> crate::Result<El> {
         let name = s.name().as_ref().to_string();
         let path_s = match parent {
             Some(p) => format!("{}/{name}", p.path),
@@ -533,7 +575,10 @@ fn parse_xml_tree(path: &Path) -> crate::Result<El> {
             match a.key.as_ref() {
                 "type" => el.kind = v,
                 "size" => {
-                    let d: Vec<usize> = v.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+                    let d: Vec<usize> = v
+                        .split_whitespace()
+                        .filter_map(|x| x.parse().ok())
+                        .collect();
                     if d.len() != 2 {
                         return Err(Loc::new(path, line, el.path.clone()).err(
                             format!("size=\"{v}\" is not two counts"),
@@ -587,12 +632,18 @@ fn parse_xml_tree(path: &Path) -> crate::Result<El> {
     let root = root.ok_or_else(|| Loc::new(path, 1, "").err("no root element", ""))?;
     if root.name != "root" {
         return Err(root.loc(path).err(
-            format!("root element is <{}>, expected <root> (SDSA's XML input)", root.name),
+            format!(
+                "root element is <{}>, expected <root> (SDSA's XML input)",
+                root.name
+            ),
             "",
         ));
     }
     Ok(root)
 }
+
+/// A double element's numbers, its declared size (rows, columns) and where it is.
+type Doubles = (Vec<f64>, (usize, usize), Loc);
 
 struct XmlReader<'a> {
     root: &'a El,
@@ -602,9 +653,12 @@ struct XmlReader<'a> {
 
 impl XmlReader<'_> {
     /// The numbers of a double element (reshaped by the caller), or record it as missing.
-    fn doubles(&mut self, p: &str, what: &str) -> crate::Result<Option<(Vec<f64>, (usize, usize), Loc)>> {
+    fn doubles(&mut self, p: &str, what: &str) -> crate::Result<Option<Doubles>> {
         let Some(e) = self.root.get(p) else {
-            self.missing.push((Loc::new(self.file, self.root.line, p), format!("no <{p}> ({what})")));
+            self.missing.push((
+                Loc::new(self.file, self.root.line, p),
+                format!("no <{p}> ({what})"),
+            ));
             return Ok(None);
         };
         let loc = e.loc(self.file);
@@ -619,7 +673,12 @@ impl XmlReader<'_> {
         if vals.len() < n || n == 0 {
             self.missing.push((
                 loc,
-                format!("{p} ({what}) holds {} of the {}x{} numbers its size declares", vals.len(), size.0, size.1),
+                format!(
+                    "{p} ({what}) holds {} of the {}x{} numbers its size declares",
+                    vals.len(),
+                    size.0,
+                    size.1
+                ),
             ));
             return Ok(None);
         }
@@ -631,9 +690,14 @@ impl XmlReader<'_> {
     fn one_d(&mut self, p: &str, what: &str) -> crate::Result<Option<Table1>> {
         let x = self.doubles(&format!("{p}/X"), what)?;
         let v = self.doubles(&format!("{p}/Values"), what)?;
-        let (Some(x), Some(v)) = (x, v) else { return Ok(None) };
+        let (Some(x), Some(v)) = (x, v) else {
+            return Ok(None);
+        };
         if x.0.len() != v.0.len() {
-            return Err(v.2.err(format!("{p}: X has {} values, Values {}", x.0.len(), v.0.len()), ""));
+            return Err(v.2.err(
+                format!("{p}: X has {} values, Values {}", x.0.len(), v.0.len()),
+                "",
+            ));
         }
         if x.0.windows(2).any(|w| w[0] >= w[1]) {
             return Err(x.2.err(format!("{p}/X must increase"), ""));
@@ -642,7 +706,12 @@ impl XmlReader<'_> {
     }
 }
 
-fn rows_of<const N: usize>(vals: &[f64], size: (usize, usize), loc: &Loc, name: &str) -> crate::Result<Vec<([f64; N], Loc)>> {
+fn rows_of<const N: usize>(
+    vals: &[f64],
+    size: (usize, usize),
+    loc: &Loc,
+    name: &str,
+) -> crate::Result<Vec<([f64; N], Loc)>> {
     if size.1 != N {
         return Err(loc.err(format!("{name} has {} columns, expected {N}", size.1), ""));
     }
@@ -716,8 +785,14 @@ pub fn read_xml(path: &Path) -> crate::Result<Imported> {
             clocs,
         ));
     }
-    let at = x.doubles("Aero/Tables/AeroTable/Table", "the aerodynamic table, Nrows x 12")?;
-    let ct = x.doubles("Aero/Tables/CtrlTable/Table", "the control table, Nrows x 11")?;
+    let at = x.doubles(
+        "Aero/Tables/AeroTable/Table",
+        "the aerodynamic table, Nrows x 12",
+    )?;
+    let ct = x.doubles(
+        "Aero/Tables/CtrlTable/Table",
+        "the control table, Nrows x 11",
+    )?;
     let mt = x.doubles("GeoMass/Masses/Table", "mass and inertia, 1 x 10")?;
     let eye: Vec<Option<f64>> = ["X", "Y", "Z"]
         .iter()
@@ -745,13 +820,24 @@ pub fn read_xml(path: &Path) -> crate::Result<Imported> {
     let ne = x.scalar("PowerUnit/Engines/NEng", "number of engines")?;
     if !x.missing.is_empty() {
         let (loc, _) = x.missing[0].clone();
-        let list: Vec<String> = x.missing.iter().map(|(l, m)| format!("line {}: {m}", l.line)).collect();
+        let list: Vec<String> = x
+            .missing
+            .iter()
+            .map(|(l, m)| format!("line {}: {m}", l.line))
+            .collect();
         return Err(loc.err(
-            format!("the SDSA XML input lacks what fq needs: {}", list.join("; ")),
+            format!(
+                "the SDSA XML input lacks what fq needs: {}",
+                list.join("; ")
+            ),
             "fill these elements (fq export sdsa --layout xml writes a complete file)",
         ));
     }
-    let (at, ct, mt) = (at.unwrap_or_default(), ct.unwrap_or_default(), mt.unwrap_or_default());
+    let (at, ct, mt) = (
+        at.unwrap_or_default(),
+        ct.unwrap_or_default(),
+        mt.unwrap_or_default(),
+    );
     imp.aero = rows_of::<12>(&at.0, at.1, &at.2, "AeroTable/Table")?;
     imp.aero_loc = at.2.clone();
     imp.ctrl = rows_of::<11>(&ct.0, ct.1, &ct.2, "CtrlTable/Table")?;
@@ -762,29 +848,47 @@ pub fn read_xml(path: &Path) -> crate::Result<Imported> {
     imp.mass = mt.0[0];
     imp.cg = [mt.0[1], mt.0[2], mt.0[3]];
     imp.inertia = [mt.0[4], mt.0[5], mt.0[6], mt.0[7], mt.0[8], mt.0[9]];
-    imp.eye = [eye[0].unwrap_or(0.0), eye[1].unwrap_or(0.0), eye[2].unwrap_or(0.0)];
+    imp.eye = [
+        eye[0].unwrap_or(0.0),
+        eye[1].unwrap_or(0.0),
+        eye[2].unwrap_or(0.0),
+    ];
     for (k, v) in ["S", "B", "MAC"].iter().zip(imp.refs) {
         if v <= 0.0 {
-            let l = root.get(&format!("Aero/Ref/{k}")).map(|e| e.loc(path)).unwrap_or_default();
+            let l = root
+                .get(&format!("Aero/Ref/{k}"))
+                .map(|e| e.loc(path))
+                .unwrap_or_default();
             return Err(l.err(format!("Aero/Ref/{k} = {v} must be positive"), ""));
         }
     }
     if imp.mass <= 0.0 {
-        return Err(mt.2.err("the mass (first value of GeoMass/Masses/Table) must be positive", ""));
+        return Err(mt.2.err(
+            "the mass (first value of GeoMass/Masses/Table) must be positive",
+            "",
+        ));
     }
     let ne = ne.unwrap_or(0.0);
     if ne < 0.0 || ne.fract() != 0.0 || ne > crate::model::MAX_ENGINES as f64 {
-        let l = root.get("PowerUnit/Engines/NEng").map(|e| e.loc(path)).unwrap_or_default();
+        let l = root
+            .get("PowerUnit/Engines/NEng")
+            .map(|e| e.loc(path))
+            .unwrap_or_default();
         return Err(l.err(format!("NEng = {ne} is not an engine count"), ""));
     }
     let ne = ne as usize;
     if ne > 0 {
-        let Some((ep, esize, el)) = x.doubles("PowerUnit/Engines/EngProp", "engine positions, NEng x 11")? else {
+        let Some((ep, esize, el)) =
+            x.doubles("PowerUnit/Engines/EngProp", "engine positions, NEng x 11")?
+        else {
             let (l, m) = x.missing[0].clone();
             return Err(l.err(m, ""));
         };
         if esize.0 != ne || esize.1 < 5 {
-            return Err(el.err(format!("EngProp is {}x{}, expected {ne}x11", esize.0, esize.1), ""));
+            return Err(el.err(
+                format!("EngProp is {}x{}, expected {ne}x11", esize.0, esize.1),
+                "",
+            ));
         }
         let par2 = x.scalar("PowerUnit/Thrust/par2", "thrust table second variable")?;
         let v1 = x.doubles("PowerUnit/Thrust/Val1", "thrust Mach breakpoints")?;
@@ -793,9 +897,16 @@ pub fn read_xml(path: &Path) -> crate::Result<Imported> {
         if let Some((l, m)) = x.missing.first().cloned() {
             return Err(l.err(m, ""));
         }
-        let (v1, v2, tt) = (v1.unwrap_or_default(), v2.unwrap_or_default(), tt.unwrap_or_default());
-        if par2 != Some(1.0) {
-            let l = root.get("PowerUnit/Thrust/par2").map(|e| e.loc(path)).unwrap_or_default();
+        let (v1, v2, tt) = (
+            v1.unwrap_or_default(),
+            v2.unwrap_or_default(),
+            tt.unwrap_or_default(),
+        );
+        if !par2.is_some_and(|v| key_eq(v, 1.0)) {
+            let l = root
+                .get("PowerUnit/Thrust/par2")
+                .map(|e| e.loc(path))
+                .unwrap_or_default();
             return Err(l.err(
                 format!(
                     "thrust table over par2 = {}: fq reads thrust over Mach (par1 0) and throttle (par2 1)",
@@ -810,12 +921,21 @@ pub fn read_xml(path: &Path) -> crate::Result<Imported> {
                 return Err(l.err("thrust breakpoints must increase", ""));
             }
         }
-        let reshape = |vals: &[f64], size: (usize, usize), l: &Loc| -> crate::Result<Vec<Vec<f64>>> {
-            if size != (nt, nm) {
-                return Err(l.err(format!("table is {}x{}, expected {nt}x{nm} (Npar2 x Npar1)", size.0, size.1), ""));
-            }
-            Ok((0..nt).map(|i| (0..nm).map(|j| vals[j * nt + i]).collect()).collect())
-        };
+        let reshape =
+            |vals: &[f64], size: (usize, usize), l: &Loc| -> crate::Result<Vec<Vec<f64>>> {
+                if size != (nt, nm) {
+                    return Err(l.err(
+                        format!(
+                            "table is {}x{}, expected {nt}x{nm} (Npar2 x Npar1)",
+                            size.0, size.1
+                        ),
+                        "",
+                    ));
+                }
+                Ok((0..nt)
+                    .map(|i| (0..nm).map(|j| vals[j * nt + i]).collect())
+                    .collect())
+            };
         let common = reshape(&tt.0, tt.1, &tt.2)?;
         for e in 0..ne {
             let g: [f64; 5] = std::array::from_fn(|c| ep[c * ne + e]);
@@ -831,7 +951,9 @@ pub fn read_xml(path: &Path) -> crate::Result<Imported> {
                     eng.thrust = reshape(&v, sz, &l)?;
                 }
                 for (a, ax) in ["MomentX", "MomentY", "MomentZ"].iter().enumerate() {
-                    if let Some((v, sz, l)) = x.doubles(&format!("{base}/{ax}"), "engine free moment")? {
+                    if let Some((v, sz, l)) =
+                        x.doubles(&format!("{base}/{ax}"), "engine free moment")?
+                    {
                         eng.moment[a] = reshape(&v, sz, &l)?;
                     }
                 }
@@ -878,11 +1000,19 @@ fn same(a: &[f64; 6], b: &[f64; 6]) -> bool {
         .all(|(x, y)| (x - y).abs() <= 1e-9 * (1.0 + x.abs().max(y.abs())))
 }
 
-fn idx(v: &[f64], x: f64) -> Option<usize> {
-    v.iter().position(|&y| y == x)
+/// Grid values are the same when they agree to 1e-12 (they come from the same text).
+fn key_eq(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-12 * (1.0 + a.abs())
 }
 
-#[allow(clippy::type_complexity)]
+fn idx(v: &[f64], x: f64) -> Option<usize> {
+    v.iter().position(|&y| key_eq(y, x))
+}
+
+/// A series row: value, α index, Mach index, coefficients, where.
+type SeriesPoint = (f64, usize, usize, [f64; 6], Loc);
+
+#[allow(clippy::too_many_arguments)]
 fn series_of<const N: usize>(
     rows: &[([f64; N], Loc)],
     cols: std::ops::Range<usize>,
@@ -895,7 +1025,7 @@ fn series_of<const N: usize>(
     file_what: &str,
 ) -> crate::Result<Vec<Series>> {
     let nv = cols.len();
-    let mut points: Vec<Vec<(f64, usize, usize, [f64; 6], Loc)>> = vec![Vec::new(); nv];
+    let mut points: Vec<Vec<SeriesPoint>> = vec![Vec::new(); nv];
     for (r, l) in rows {
         let nz: Vec<usize> = (0..nv).filter(|&k| r[cols.start + k] != 0.0).collect();
         let c: [f64; 6] = std::array::from_fn(|k| r[N - 6 + k]);
@@ -923,7 +1053,10 @@ fn series_of<const N: usize>(
             }
             _ => {
                 return Err(l.err(
-                    format!("more than one of {} is non-zero in this row", names.join(", ")),
+                    format!(
+                        "more than one of {} is non-zero in this row",
+                        names.join(", ")
+                    ),
                     "SDSA varies them one at a time",
                 ));
             }
@@ -943,7 +1076,13 @@ fn series_of<const N: usize>(
             if let Some(old) = inc[vi][*i][*j]
                 && !same(&old, &d)
             {
-                return Err(l.err(format!("a second, different row for {} = {v} at alpha {}, Ma {}", names[k], grid_alpha[*i], grid_mach[*j]), ""));
+                return Err(l.err(
+                    format!(
+                        "a second, different row for {} = {v} at alpha {}, Ma {}",
+                        names[k], grid_alpha[*i], grid_mach[*j]
+                    ),
+                    "",
+                ));
             }
             inc[vi][*i][*j] = Some(d);
         }
@@ -961,7 +1100,11 @@ fn series_of<const N: usize>(
                         None => {
                             let v = values[vi];
                             // located at the first row of that series value
-                            let at = points[k].iter().find(|p| p.0 == v).map(|p| &p.4).unwrap_or(table);
+                            let at = points[k]
+                                .iter()
+                                .find(|p| key_eq(p.0, v))
+                                .map(|p| &p.4)
+                                .unwrap_or(table);
                             return Err(at.err(
                                 format!(
                                     "no row for {} = {v} at alpha {}, Ma {}: the {file_what} grid is not rectangular",
@@ -1003,12 +1146,21 @@ fn grid(imp: &Imported) -> crate::Result<Grid> {
     let (na, nm) = (alpha.len(), mach.len());
     let mut base: Vec<Vec<Option<[f64; 6]>>> = vec![vec![None; nm]; na];
     for (r, l) in &base_rows {
-        let (i, j) = (idx(&alpha, r[0]).unwrap_or(0), idx(&mach, r[1]).unwrap_or(0));
+        let (i, j) = (
+            idx(&alpha, r[0]).unwrap_or(0),
+            idx(&mach, r[1]).unwrap_or(0),
+        );
         let c: [f64; 6] = std::array::from_fn(|k| r[6 + k]);
         if let Some(old) = base[i][j]
             && !same(&old, &c)
         {
-            return Err(l.err(format!("a second, different base row at alpha {}, Ma {}", r[0], r[1]), ""));
+            return Err(l.err(
+                format!(
+                    "a second, different base row at alpha {}, Ma {}",
+                    r[0], r[1]
+                ),
+                "",
+            ));
         }
         base[i][j] = Some(c);
     }
@@ -1021,8 +1173,8 @@ fn grid(imp: &Imported) -> crate::Result<Grid> {
                 let at = imp
                     .aero
                     .iter()
-                    .find(|(r, _)| r[0] == alpha[i] && r[1] == mach[j])
-                    .or_else(|| imp.aero.iter().find(|(r, _)| r[0] == alpha[i]))
+                    .find(|(r, _)| key_eq(r[0], alpha[i]) && key_eq(r[1], mach[j]))
+                    .or_else(|| imp.aero.iter().find(|(r, _)| key_eq(r[0], alpha[i])))
                     .map(|x| &x.1)
                     .unwrap_or(&imp.aero_loc);
                 at.err(
@@ -1040,7 +1192,12 @@ fn grid(imp: &Imported) -> crate::Result<Grid> {
         &imp.aero,
         2..6,
         &["beta", "q", "p", "r"],
-        &["aero/beta-deg", "aero/fq-sdsa/qhat", "aero/fq-sdsa/phat", "aero/fq-sdsa/rhat"],
+        &[
+            "aero/beta-deg",
+            "aero/fq-sdsa/qhat",
+            "aero/fq-sdsa/phat",
+            "aero/fq-sdsa/rhat",
+        ],
         &alpha,
         &mach,
         &b2,
@@ -1057,7 +1214,11 @@ fn grid(imp: &Imported) -> crate::Result<Grid> {
         &imp.ctrl,
         2..5,
         &["elevator", "rudder", "aileron"],
-        &["fcs/elevator-cmd-norm", "fcs/rudder-cmd-norm", "fcs/aileron-cmd-norm"],
+        &[
+            "fcs/elevator-cmd-norm",
+            "fcs/rudder-cmd-norm",
+            "fcs/aileron-cmd-norm",
+        ],
         &alpha,
         &mach,
         &b2,
@@ -1066,7 +1227,10 @@ fn grid(imp: &Imported) -> crate::Result<Grid> {
     )?);
     for s in series.iter().skip(4) {
         if !s.has_points {
-            let name = s.prop.trim_start_matches("fcs/").trim_end_matches("-cmd-norm");
+            let name = s
+                .prop
+                .trim_start_matches("fcs/")
+                .trim_end_matches("-cmd-norm");
             return Err(imp.ctrl_loc.err(
                 format!("no rows for the {name} in the control table"),
                 "vary each of elevator, rudder and aileron in the control table",
@@ -1074,16 +1238,47 @@ fn grid(imp: &Imported) -> crate::Result<Grid> {
         }
     }
     if let Some((c, locs)) = &imp.counts {
-        let count = |k: usize| series[k].values.iter().filter(|v| **v != 0.0 && series[k].has_points).count();
+        let count = |k: usize| {
+            series[k]
+                .values
+                .iter()
+                .filter(|v| **v != 0.0 && series[k].has_points)
+                .count()
+        };
         // series order: beta q p r elevator rudder aileron
-        let real = [na, nm, count(0), count(1), count(2), count(3), count(4), count(6), count(5)];
-        let declared = [c.alpha, c.mach, c.beta, c.q, c.p, c.r, c.elevator, c.aileron, c.rudder];
-        let names = ["NAlpha", "NMach", "Nbeta", "Nq", "Np", "Nr", "NElevator", "NAileron", "NRudder"];
+        let real = [
+            na,
+            nm,
+            count(0),
+            count(1),
+            count(2),
+            count(3),
+            count(4),
+            count(6),
+            count(5),
+        ];
+        let declared = [
+            c.alpha, c.mach, c.beta, c.q, c.p, c.r, c.elevator, c.aileron, c.rudder,
+        ];
+        let names = [
+            "NAlpha",
+            "NMach",
+            "Nbeta",
+            "Nq",
+            "Np",
+            "Nr",
+            "NElevator",
+            "NAileron",
+            "NRudder",
+        ];
         for k in 0..9 {
             // counts that include the zero value (as CEASIOMpy writes them) are accepted too
             if declared[k] != real[k] && !(k >= 2 && declared[k] == real[k] + 1) {
                 return Err(locs[k].err(
-                    format!("{} = {} but the tables hold {} value(s)", names[k], declared[k], real[k]),
+                    format!(
+                        "{} = {} but the tables hold {} value(s)",
+                        names[k], declared[k], real[k]
+                    ),
                     "make the count agree with the rows",
                 ));
             }
@@ -1123,7 +1318,10 @@ fn table2(o: &mut String, alpha: &[f64], mach: &[f64], f: &dyn Fn(usize, usize) 
 
 fn table_mach(o: &mut String, x: &[f64], v: &[f64]) {
     let (px, n) = (pad(x), x.len());
-    let _ = write!(o, "<table><independentVar lookup=\"row\">velocities/mach</independentVar><tableData>");
+    let _ = write!(
+        o,
+        "<table><independentVar lookup=\"row\">velocities/mach</independentVar><tableData>"
+    );
     for (i, m) in px.iter().enumerate() {
         let _ = write!(o, "\n {} {:e}", super::sdsa::num(*m), v[i.min(n - 1)]);
     }
@@ -1131,7 +1329,10 @@ fn table_mach(o: &mut String, x: &[f64], v: &[f64]) {
 }
 
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// The equivalent JSBSim FDM text of a checked set.
@@ -1153,7 +1354,11 @@ fn generate(imp: &Imported, g: &Grid) -> String {
         "<!-- generated by fq from the SDSA set {}; not meant for editing -->",
         esc(&imp.path.display().to_string()).replace("--", "-")
     );
-    let _ = writeln!(o, "<fdm_config name=\"{}\" version=\"2.0\" release=\"fq-sdsa\">", esc(&imp.name));
+    let _ = writeln!(
+        o,
+        "<fdm_config name=\"{}\" version=\"2.0\" release=\"fq-sdsa\">",
+        esc(&imp.name)
+    );
     let [s, b, c] = imp.refs;
     let _ = writeln!(
         o,
@@ -1162,8 +1367,16 @@ fn generate(imp: &Imported, g: &Grid) -> String {
         b / FT,
         c / FT
     );
-    let _ = writeln!(o, "<location name=\"AERORP\" unit=\"IN\">{}</location>", inch(rp));
-    let _ = writeln!(o, "<location name=\"EYEPOINT\" unit=\"IN\">{}</location></metrics>", inch(body_to_struct(imp.eye)));
+    let _ = writeln!(
+        o,
+        "<location name=\"AERORP\" unit=\"IN\">{}</location>",
+        inch(rp)
+    );
+    let _ = writeln!(
+        o,
+        "<location name=\"EYEPOINT\" unit=\"IN\">{}</location></metrics>",
+        inch(body_to_struct(imp.eye))
+    );
     let j = imp.inertia;
     let sl = SLUG * FT * FT;
     let _ = writeln!(
@@ -1184,13 +1397,23 @@ fn generate(imp: &Imported, g: &Grid) -> String {
     );
     let _ = writeln!(o, "<propulsion>");
     for (e, eng) in imp.engines.iter().enumerate() {
-        let _ = writeln!(o, "<engine name=\"sdsa-engine-{}\"><turbine_engine name=\"sdsa-engine-{}\"><milthrust unit=\"LBS\">1</milthrust>", e + 1, e + 1);
+        let _ = writeln!(
+            o,
+            "<engine name=\"sdsa-engine-{}\"><turbine_engine name=\"sdsa-engine-{}\"><milthrust unit=\"LBS\">1</milthrust>",
+            e + 1,
+            e + 1
+        );
         let _ = write!(
             o,
             "<function name=\"IdleThrust\"><table><independentVar lookup=\"row\">fcs/throttle-pos-norm[{e}]</independentVar><independentVar lookup=\"column\">velocities/mach</independentVar><tableData>"
         );
-        table2(&mut o, &imp.thrust_throttle, &imp.thrust_mach, &|i, jm| eng.thrust[i][jm] / LBF);
-        let _ = writeln!(o, "</tableData></table></function><function name=\"MilThrust\"><value>0</value></function></turbine_engine>");
+        table2(&mut o, &imp.thrust_throttle, &imp.thrust_mach, &|i, jm| {
+            eng.thrust[i][jm] / LBF
+        });
+        let _ = writeln!(
+            o,
+            "</tableData></table></function><function name=\"MilThrust\"><value>0</value></function></turbine_engine>"
+        );
         let _ = writeln!(
             o,
             "<thruster name=\"direct\"><location unit=\"IN\">{}</location><orient unit=\"DEG\"><roll>0</roll><pitch>{:e}</pitch><yaw>{:e}</yaw></orient><direct name=\"direct\"/></thruster></engine>",
@@ -1216,18 +1439,35 @@ fn generate(imp: &Imported, g: &Grid) -> String {
     let axes = [
         ("LIFT", 0, "", 0, "adhat"),
         ("DRAG", 1, "", 1, "adhat"),
-        ("PITCH", 2, "<property>metrics/cbarw-ft</property>", 2, "adhat"),
+        (
+            "PITCH",
+            2,
+            "<property>metrics/cbarw-ft</property>",
+            2,
+            "adhat",
+        ),
         ("SIDE", 3, "", 3, "bdhat"),
         ("ROLL", 4, "<property>metrics/bw-ft</property>", 4, "bdhat"),
         ("YAW", 5, "<property>metrics/bw-ft</property>", 5, "bdhat"),
     ];
     for (axis, k, len, pk, rate) in axes {
-        let _ = writeln!(o, "<axis name=\"{axis}\"><function name=\"aero/fq-sdsa/{}\"><product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property>{len}<sum>", super::sdsa::COEFFS[k]);
-        let _ = write!(o, "<table><independentVar lookup=\"row\">aero/alpha-deg</independentVar><independentVar lookup=\"column\">velocities/mach</independentVar><tableData>");
+        let _ = writeln!(
+            o,
+            "<axis name=\"{axis}\"><function name=\"aero/fq-sdsa/{}\"><product><property>aero/qbar-psf</property><property>metrics/Sw-sqft</property>{len}<sum>",
+            super::sdsa::COEFFS[k]
+        );
+        let _ = write!(
+            o,
+            "<table><independentVar lookup=\"row\">aero/alpha-deg</independentVar><independentVar lookup=\"column\">velocities/mach</independentVar><tableData>"
+        );
         table2(&mut o, &g.alpha, &g.mach, &|i, j| g.base[i][j][k]);
         let _ = writeln!(o, "</tableData></table>");
         for s in &g.series {
-            let _ = write!(o, "<table><independentVar lookup=\"row\">aero/alpha-deg</independentVar><independentVar lookup=\"column\">velocities/mach</independentVar><independentVar lookup=\"table\">{}</independentVar>", s.prop);
+            let _ = write!(
+                o,
+                "<table><independentVar lookup=\"row\">aero/alpha-deg</independentVar><independentVar lookup=\"column\">velocities/mach</independentVar><independentVar lookup=\"table\">{}</independentVar>",
+                s.prop
+            );
             for (vi, v) in s.values.iter().enumerate() {
                 let _ = write!(o, "<tableData breakPoint=\"{}\">", super::sdsa::num(*v));
                 table2(&mut o, &g.alpha, &g.mach, &|i, j| s.inc[vi][i][j][k]);
@@ -1254,7 +1494,9 @@ fn generate(imp: &Imported, g: &Grid) -> String {
                     "<function name=\"aero/fq-sdsa/engine{}-moment-{a}\"><table><independentVar lookup=\"row\">fcs/throttle-pos-norm[{e}]</independentVar><independentVar lookup=\"column\">velocities/mach</independentVar><tableData>",
                     e + 1
                 );
-                table2(&mut o, &imp.thrust_throttle, &imp.thrust_mach, &|i, jm| eng.moment[a][i][jm] / (LBF * FT));
+                table2(&mut o, &imp.thrust_throttle, &imp.thrust_mach, &|i, jm| {
+                    eng.moment[a][i][jm] / (LBF * FT)
+                });
                 let _ = writeln!(o, "</tableData></table></function>");
             }
         }
