@@ -568,6 +568,12 @@ mod mutated {
         B.get_or_init(|| small_set("prop-base", "text"))
     }
 
+    /// The directory of a small XML set, made once.
+    pub fn base_xml_dir() -> &'static PathBuf {
+        static B: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+        B.get_or_init(|| small_set("prop-base-xml", "xml"))
+    }
+
     const FILES: [&str; 6] = [
         "aero/aero.txt",
         "aero/ctrl.txt",
@@ -647,4 +653,95 @@ fn round_trip_c172x_with_power_effects() {
         tol_mode: [3.5e-4, 2e-2, 1.2e-4, 2e-7, 2.2e-3],
         tol_trim: [8e-4, 5e-5, 7e-4],
     });
+}
+
+mod mutated_xml {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 32, .. ProptestConfig::default() })]
+        /// The same for the XML file: a line removed, doubled, cut in half or a number
+        /// replaced; loads or fails located in the file, never panics.
+        #[test]
+        fn importer_survives_mutated_xml(line in 0usize..400, op in 0usize..4, n in 0u32..1_000_000) {
+            let d = tmp(&format!("propx-{n}"));
+            copy_dir(mutated::base_xml_dir(), &d);
+            let p = d.join("boxwing.xml");
+            let text = std::fs::read_to_string(&p).unwrap();
+            let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+            let i = line % lines.len();
+            match op {
+                0 => { lines.remove(i); }
+                1 => { let l = lines[i].clone(); lines.insert(i, l); }
+                2 => { lines[i] = lines[i].replacen(['1', '2', '5'], "x", 1); }
+                _ => { let l = lines[i].len() / 2; lines[i].truncate(l); }
+            }
+            std::fs::write(&p, lines.join("\n")).unwrap();
+            match sdsa_read::load(&p) {
+                Ok(ac) => prop_assert!(ac.metrics.wing_area > 0.0),
+                Err(fq::Error::Model(e)) => {
+                    prop_assert!(e.location.file == p, "{}", e);
+                    prop_assert!(e.location.line >= 1);
+                }
+                Err(e) => prop_assert!(false, "unlocated error: {e}"),
+            }
+            let _ = std::fs::remove_dir_all(&d);
+        }
+    }
+}
+
+/// A coarse grid gets a warning naming the model's table: the c172x tabulates a lift term
+/// over 13 sideslip breakpoints in ±10° (c172x.xml line 675), the default β list has 7
+/// points (with 0) there; with 13 values the warning goes.
+#[test]
+fn coarse_grid_warning_names_the_table() {
+    let Some(root) = common::jsbsim_root_or_skip("coarse_grid_warning_names_the_table") else {
+        return;
+    };
+    let m = root.join("aircraft/c172x/c172x.xml");
+    let g = fq::export::sdsa::ExportGrid::default();
+    let w = fq::export::sdsa::coarse_grid_warnings(&m, &g);
+    println!("{w:#?}");
+    assert!(
+        w.iter().any(|l| l.contains("beta grid")
+            && l.contains("CLalpha")
+            && l.contains("c172x.xml:675")),
+        "{w:#?}"
+    );
+    let fine = fq::export::sdsa::ExportGrid {
+        beta_deg: vec![
+            -10.0, -8.0, -6.0, -4.0, -2.0, -1.0, 1.0, 2.0, 4.0, 6.0, 8.0, 10.0,
+        ],
+        ..g
+    };
+    let w = fq::export::sdsa::coarse_grid_warnings(&m, &fine);
+    assert!(!w.iter().any(|l| l.contains("beta grid")), "{w:#?}");
+}
+
+/// Every command takes a set: detected (a directory with aero.cfg, an XML file with SDSA's
+/// root) or with --format sdsa; a JSBSim file with --format sdsa is an error (exit 2).
+#[test]
+fn commands_read_sets_by_detection_or_format() {
+    let text = small_set("cli-text", "text");
+    let xdir = small_set("cli-xml", "xml");
+    let xml = xdir.join("boxwing.xml");
+    let cond = ["--alt", "12880m", "--speed", "0.76M"];
+    for p in [text.to_str().unwrap(), xml.to_str().unwrap()] {
+        assert_eq!(fq(&["check", p]), 0, "check {p}");
+        assert_eq!(fq(&["check", p, "--format", "sdsa"]), 0);
+        let mut a = vec!["trim", p];
+        a.extend(cond);
+        assert_eq!(fq(&a), 0, "trim {p}");
+        let mut a = vec!["linearise", p, "--format", "sdsa"];
+        a.extend(cond);
+        assert_eq!(fq(&a), 0, "linearise {p}");
+        // the set's own reset00.xml is the default condition; assess exits 0 or 1 (assessed)
+        let code = fq(&["assess", p]);
+        assert!(code == 0 || code == 1, "assess {p}: {code}");
+    }
+    let bw = common::repo("data/boxwing.xml");
+    assert_eq!(fq(&["check", bw.to_str().unwrap(), "--format", "sdsa"]), 2);
+    let _ = std::fs::remove_dir_all(&text);
+    let _ = std::fs::remove_dir_all(&xdir);
 }

@@ -990,7 +990,7 @@ struct Grid {
 fn sorted_unique(v: impl Iterator<Item = f64>) -> Vec<f64> {
     let mut v: Vec<f64> = v.collect();
     v.sort_by(f64::total_cmp);
-    v.dedup();
+    v.dedup_by(|a, b| key_eq(*a, *b));
     v
 }
 
