@@ -25,6 +25,9 @@ sweep() { # name model args...
 }
 # seed 004 section 4.2.2, FIG. 12-14: 0..14 000 m x 100..240 m/s, cruise configuration
 sweep boxwing-envelope data/boxwing.xml --alt 0:14000:1000m --speed 100:240:5m/s --phase cruise
+# SDSA input sets of the box wing at cruise (TEXT multi-file set and XML single file)
+"$FQ" export sdsa data/boxwing.xml --out reports/boxwing-sdsa/text --force > /dev/null && echo reports/boxwing-sdsa/text
+"$FQ" export sdsa data/boxwing.xml --layout xml --out reports/boxwing-sdsa/xml --force > /dev/null && echo reports/boxwing-sdsa/xml
 # +-10 % (1 sigma) on seven derivatives and +-0.2 m on the CG, 10 000 samples, at cruise
 "$FQ" assess data/boxwing.xml --uncertainty data/boxwing/uncertainty.toml --samples 10000 --seed 1 \
     --out reports/boxwing-uncertainty > reports/boxwing-uncertainty.txt || [ $? -eq 1 ]

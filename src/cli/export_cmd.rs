@@ -216,36 +216,8 @@ fn run_sdsa(a: &ExportSdsaArgs) -> crate::Result<i32> {
         }
     }
     let (files, set, rep) = export_files(a)?;
-    // An earlier export is moved aside, the new set written whole, then the old removed
-    // (write_dir_atomic replaces only directories it knows as fq outputs).
-    let aside = if out.exists() {
-        let name = out
-            .file_name()
-            .map(|n| n.to_string_lossy().to_string())
-            .unwrap_or_else(|| "out".into());
-        let parent = out
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let old = parent.join(format!(".{name}.old.{}", std::process::id()));
-        std::fs::rename(out, &old).map_err(|e| crate::Error::io(out, e))?;
-        Some(old)
-    } else {
-        None
-    };
-    match crate::sweep::output::write_dir_atomic(out, &files) {
-        Ok(()) => {
-            if let Some(old) = aside {
-                let _ = std::fs::remove_dir_all(old);
-            }
-        }
-        Err(e) => {
-            if let Some(old) = aside {
-                let _ = std::fs::rename(old, out);
-            }
-            return Err(e);
-        }
-    }
+    // Written whole: an earlier export (it holds fq-export.txt) is replaced in one rename.
+    crate::sweep::output::write_dir_atomic(out, &files)?;
     for w in &rep.warnings {
         eprintln!("warning: {w}");
     }

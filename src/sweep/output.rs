@@ -829,7 +829,13 @@ pub fn files_with(
 }
 
 /// Names a directory must contain (one of) for fq to replace it.
-const FQ_MARKERS: [&str; 4] = ["sweep.json", "shard.json", "report.json", "index.html"];
+const FQ_MARKERS: [&str; 5] = [
+    "sweep.json",
+    "shard.json",
+    "report.json",
+    "index.html",
+    "fq-export.txt",
+];
 
 fn unique(dir: &Path, stem: &str, what: &str) -> PathBuf {
     use std::sync::atomic::{AtomicU64, Ordering};
@@ -848,7 +854,7 @@ fn unique(dir: &Path, stem: &str, what: &str) -> PathBuf {
 /// Write a whole directory: every file into a fresh temporary directory beside the
 /// target, then renamed into place, so that a reader sees the old set or the new one,
 /// never a mix, and files of an earlier run are gone. An existing target is replaced
-/// only if it is empty or an fq output (it holds one of `sweep.json`, `shard.json`,
+/// only if it is empty or an fq output (it holds one of `sweep.json`, `shard.json`, `fq-export.txt`,
 /// `report.json`, `index.html`). On failure the old directory is left as it was and
 /// no temporary files remain.
 pub fn write_dir_atomic(target: &Path, files: &[(String, Vec<u8>)]) -> crate::Result<()> {
