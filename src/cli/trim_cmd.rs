@@ -39,6 +39,7 @@ pub fn run(a: &TrimArgs) -> crate::Result<i32> {
             "model": ac.path,
             "condition_source": source,
             "converged": t.converged(),
+            "glide": t.glide(),
             "trim": t,
         });
         println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
@@ -52,6 +53,14 @@ pub fn run(a: &TrimArgs) -> crate::Result<i32> {
             println!("    {n:<28} {v:>12.6}");
         }
         println!("  Jacobian condition number {:.3e}", t.jacobian_condition);
+        if let Some(g) = t.glide().filter(|_| t.converged()) {
+            println!(
+                "  steady glide (no engine running): flight-path angle {:.4} deg, sink rate {:.4} m/s, L/D {:.3}",
+                g.gamma_rad.to_degrees(),
+                g.sink_rate_m_s,
+                g.lift_to_drag
+            );
+        }
     }
     if t.converged() {
         Ok(0)

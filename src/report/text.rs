@@ -262,9 +262,17 @@ fn condition_lines(r: &Report) -> Vec<String> {
             sig(c.mach, 3)
         ),
         format!(
-            "q̄ {} Pa   γ {}°   n_z {} g   ρ {} kg/m³   T {} K",
+            "q̄ {} Pa   γ {}°{}   n_z {} g   ρ {} kg/m³   T {} K",
             sig(c.qbar_pa, 4),
             sig(clean(c.gamma_rad.to_degrees(), 1e-6), 3),
+            r.trim
+                .glide()
+                .map(|g| format!(
+                    " (steady glide: sink {} m/s, L/D {})",
+                    sig(g.sink_rate_m_s, 3),
+                    sig(g.lift_to_drag, 3)
+                ))
+                .unwrap_or_default(),
             sig(c.load_factor_g, 4),
             sig(c.density_kg_m3, 4),
             sig(c.temperature_k, 4)

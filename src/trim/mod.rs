@@ -220,7 +220,38 @@ pub struct TrimPoint {
     pub tolerance: f64,
 }
 
+/// A steady glide's figures (a trim with no engine running).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Glide {
+    /// Flight-path angle, rad (negative: descending).
+    pub gamma_rad: f64,
+    /// Sink rate −V·sin γ, m/s.
+    pub sink_rate_m_s: f64,
+    /// Lift over drag (aerodynamic, stability axes).
+    pub lift_to_drag: f64,
+    /// tan γ + D/L: zero in a steady glide (a check of the equilibrium).
+    pub tan_gamma_plus_d_over_l: f64,
+}
+
 impl TrimPoint {
+    /// The glide figures, if this trim is a steady glide (no throttle among its unknowns
+    /// because no engine runs).
+    pub fn glide(&self) -> Option<Glide> {
+        if self.variables.iter().any(|v| v.name == "throttle_cmd") {
+            return None;
+        }
+        let ev = &self.evaluation;
+        let (sa, ca) = ev.alpha.sin_cos();
+        let f = ev.aero_force;
+        let lift = f[0] * sa - f[2] * ca;
+        let drag = -f[0] * ca - f[2] * sa;
+        Some(Glide {
+            gamma_rad: self.gamma,
+            sink_rate_m_s: -self.vt * self.gamma.sin(),
+            lift_to_drag: lift / drag,
+            tan_gamma_plus_d_over_l: self.gamma.tan() + drag / lift,
+        })
+    }
     /// Whether the trim converged.
     pub fn converged(&self) -> bool {
         matches!(self.status, TrimStatus::Converged)
@@ -302,6 +333,9 @@ pub struct Problem<'a> {
     pub bounds: Vec<(f64, f64)>,
     /// Reference lengths for scaling angular accelerations: (b/2, c̄, b/2).
     pub ref_len: [f64; 3],
+    /// A steady glide: no engine runs, so there is no throttle to trim and the
+    /// flight-path angle is an unknown (the γ equation is dropped).
+    pub glide: bool,
 }
 
 /// Residual names and units.
@@ -352,9 +386,18 @@ impl<'a> Problem<'a> {
             (-89f64.to_radians(), 89f64.to_radians()),
             (-1.0, 1.0),
         ];
-        if ac.n_engines() > spec.engines_out.len() {
+        let mut out: Vec<usize> = spec.engines_out.clone();
+        out.sort_unstable();
+        out.dedup();
+        let glide = ac.n_engines() <= out.len();
+        if !glide {
             vars.push(Var::Throttle);
             bounds.push((0.0, 1.0));
+        } else if spec.gamma.abs() > 0.0 {
+            return Err(crate::Error::Usage(format!(
+                "the flight-path angle {:.3} deg cannot be imposed: with no engine running the trim is a steady glide, whose angle is solved (leave --gamma out)",
+                spec.gamma.to_degrees()
+            )));
         }
         if spec.lateral_balance {
             vars.push(Var::Aileron);
@@ -388,12 +431,16 @@ impl<'a> Problem<'a> {
             bounds,
             ref_len: [m.wingspan / 2.0, m.chord, m.wingspan / 2.0],
             spec,
+            glide,
         })
     }
 
-    /// Which equations are used: always the six accelerations and γ; a_y for turns.
+    /// Which equations are used: the six accelerations; γ unless gliding; a_y for turns.
     pub fn equations(&self) -> Vec<usize> {
-        let mut eq = vec![0, 1, 2, 3, 4, 5, 6];
+        let mut eq = vec![0, 1, 2, 3, 4, 5];
+        if !self.glide {
+            eq.push(6);
+        }
         if matches!(self.spec.manoeuvre, Manoeuvre::Turn { rate: None, .. })
             && self.spec.lateral_balance
         {
