@@ -16,7 +16,12 @@ pub struct Location {
 
 impl std::fmt::Display for Location {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}:{}:{}", self.file.display(), self.line, self.column)?;
+        // Line 0 means the whole file (it could not be read): no position to give.
+        if self.line == 0 {
+            write!(f, "{}", self.file.display())?;
+        } else {
+            write!(f, "{}:{}:{}", self.file.display(), self.line, self.column)?;
+        }
         if !self.element.is_empty() {
             write!(f, " (in <{}>)", self.element)?;
         }

@@ -5,7 +5,7 @@ use super::load::{Builder, engine_prop, resolve_includes};
 use super::mass::MassModel;
 use super::program::{Bin, Expr, Op, Un, compile, edit_distance};
 use super::units::{child_in, triplet};
-use super::xml::{Node, parse_file};
+use super::xml::{Budget, Node, parse_file_within};
 use super::{Aircraft, Metrics};
 use crate::error::ModelError;
 use crate::units::{DEG, FT, IN};
@@ -54,9 +54,14 @@ fn unknown_element(node: &Node, parent: &str, known: &[&str]) -> ModelError {
     }
 }
 
-/// Load and compile.
+/// Load and compile within the default limits ([`Budget::default`]).
 pub fn build(path: &Path) -> Result<Aircraft, ModelError> {
-    let mut root = parse_file(path)?;
+    build_within(path, &mut Budget::default())
+}
+
+/// Load and compile, every file read charged to `budget`.
+pub fn build_within(path: &Path, budget: &mut Budget) -> Result<Aircraft, ModelError> {
+    let mut root = parse_file_within(path, budget)?;
     if root.name != "fdm_config" {
         return Err(root.error(format!(
             "root element is <{}>, expected <fdm_config> (a JSBSim aircraft file)",
@@ -70,7 +75,13 @@ pub fn build(path: &Path) -> Result<Aircraft, ModelError> {
         .filter(|r| r.join("engine").is_dir())
         .map(Path::to_path_buf);
     let canon = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
-    resolve_includes(&mut root, &ac_dir, jsb_root.as_deref(), &mut vec![canon])?;
+    resolve_includes(
+        &mut root,
+        &ac_dir,
+        jsb_root.as_deref(),
+        &mut vec![canon],
+        budget,
+    )?;
 
     let mut b = Builder::default();
     for c in &root.children {

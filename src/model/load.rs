@@ -4,7 +4,7 @@
 use super::program::{Bin, Expr, Registry, Un, edit_distance, normalize};
 use super::table::Table;
 use super::units::{num, parse_num};
-use super::xml::{Node, parse_file};
+use super::xml::{Budget, Node, parse_file_within};
 use crate::error::{Location, ModelError};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -540,12 +540,15 @@ const INCLUDABLE: &[&str] = &[
 
 /// Resolve `file=` includes below `node` (recursively), with JSBSim's search
 /// rules. Sections are replaced by the included root; engines and thrusters
-/// get the included root as a child, as FGPropulsion does.
+/// get the included root as a child, as FGPropulsion does. Every file read is
+/// charged to `budget` (bytes and files), so no include pattern can read more
+/// than its limits.
 pub fn resolve_includes(
     node: &mut Node,
     ac_dir: &Path,
     root: Option<&Path>,
     stack: &mut Vec<PathBuf>,
+    budget: &mut Budget,
 ) -> Result<(), ModelError> {
     if stack.len() > 16 {
         return Err(node.error("includes nested more than 16 deep"));
@@ -580,13 +583,22 @@ pub fn resolve_includes(
             if stack.contains(&canon) {
                 return Err(child.error(format!("recursive include of '{}'", p.display())));
             }
-            let mut inc = parse_file(&p)?;
+            if budget.files >= budget.max_files {
+                return Err(child.error_hint(
+                    format!(
+                        "including '{fname}' would read more than {} files for one model (each include counts every time it is met)",
+                        budget.max_files
+                    ),
+                    "an include bomb or a file included too many times: check the file= attributes",
+                ));
+            }
+            let mut inc = parse_file_within(&p, budget)?;
             stack.push(canon);
-            resolve_includes(&mut inc, ac_dir, root, stack)?;
+            resolve_includes(&mut inc, ac_dir, root, stack, budget)?;
             stack.pop();
             if child.name == "engine" || child.name == "thruster" {
                 // the element's own children (an engine's <thruster file=...>) too
-                resolve_includes(child, ac_dir, root, stack)?;
+                resolve_includes(child, ac_dir, root, stack, budget)?;
                 child.children.push(inc);
             } else {
                 if inc.name != child.name {
@@ -605,7 +617,7 @@ pub fn resolve_includes(
             }
             continue;
         }
-        resolve_includes(child, ac_dir, root, stack)?;
+        resolve_includes(child, ac_dir, root, stack, budget)?;
     }
     Ok(())
 }

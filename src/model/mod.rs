@@ -252,6 +252,12 @@ impl Aircraft {
     pub fn load(path: &Path) -> crate::Result<Aircraft> {
         Ok(build::build(path)?)
     }
+    /// Load with a cap of `max_bytes` on the bytes read for the model (all its files
+    /// together, entity expansion included; default
+    /// [`xml::DEFAULT_MAX_MODEL_BYTES`]) and [`xml::MAX_MODEL_FILES`] files.
+    pub fn load_limited(path: &Path, max_bytes: u64) -> crate::Result<Aircraft> {
+        Ok(build::build_within(path, &mut xml::Budget::new(max_bytes))?)
+    }
     /// A fresh workspace for [`Aircraft::evaluate`].
     pub fn workspace(&self) -> Workspace {
         let values = self.model.fresh.clone();

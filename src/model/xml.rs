@@ -6,8 +6,111 @@
 //! never panics, and every error it returns is located.
 
 use crate::error::{Location, ModelError};
+use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+
+/// Default cap on the bytes one model may read, all its files together, plus the
+/// text produced by expanding `<!ENTITY>` references: 64 MiB. The largest file of
+/// JSBSim 1.3.3's aircraft, engine and system directories is under 1 MB, so this is
+/// far above any real model and far below what would exhaust memory. Raised with
+/// `--max-model-bytes`.
+pub const DEFAULT_MAX_MODEL_BYTES: u64 = 64 << 20;
+
+/// Cap on the number of files one model may read (the aircraft file and every
+/// `file=` include, counted each time it is met): 1000. A JSBSim aircraft reads a
+/// few dozen; a file that includes the next one ten times, eight deep, would read
+/// 10⁸.
+pub const MAX_MODEL_FILES: usize = 1000;
+
+/// What one model (or one other input file) may still read: bytes and files.
+#[derive(Debug, Clone)]
+pub struct Budget {
+    /// Bytes that may be read or produced by entity expansion, in total.
+    pub max_bytes: u64,
+    /// Bytes used so far.
+    pub used_bytes: u64,
+    /// Files that may be read, in total.
+    pub max_files: usize,
+    /// Files read so far.
+    pub files: usize,
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Budget::new(DEFAULT_MAX_MODEL_BYTES)
+    }
+}
+
+impl Budget {
+    /// A budget of `max_bytes` bytes and [`MAX_MODEL_FILES`] files.
+    pub fn new(max_bytes: u64) -> Self {
+        Budget {
+            max_bytes,
+            used_bytes: 0,
+            max_files: MAX_MODEL_FILES,
+            files: 0,
+        }
+    }
+    fn left(&self) -> u64 {
+        self.max_bytes.saturating_sub(self.used_bytes)
+    }
+}
+
+fn file_error(path: &Path, msg: impl Into<String>, hint: Option<String>) -> ModelError {
+    ModelError {
+        location: Location {
+            file: path.to_path_buf(),
+            line: 0,
+            column: 0,
+            element: String::new(),
+        },
+        message: msg.into(),
+        hint,
+    }
+}
+
+/// Read a whole input file within a byte limit: only a regular file (a FIFO or a
+/// device such as `/dev/zero` is refused before it is opened, so nothing blocks),
+/// its size checked from the metadata before reading, and the read itself stopped
+/// at the limit in case the file grows meanwhile. `what` names the limit's option
+/// in the message.
+pub fn read_bounded(path: &Path, max_bytes: u64, what: &str) -> Result<Vec<u8>, ModelError> {
+    let too_big = |len: u64| {
+        file_error(
+            path,
+            format!("file is {len} bytes, over the limit of {max_bytes} bytes"),
+            Some(format!("{what} raises the limit")),
+        )
+    };
+    let meta = std::fs::metadata(path)
+        .map_err(|e| file_error(path, format!("cannot read file: {e}"), None))?;
+    if !meta.is_file() {
+        let kind = if meta.is_dir() {
+            "a directory"
+        } else {
+            "not a regular file (a pipe, socket or device)"
+        };
+        return Err(file_error(
+            path,
+            format!("cannot read file: it is {kind}"),
+            Some("give the path of an ordinary file".into()),
+        ));
+    }
+    if meta.len() > max_bytes {
+        return Err(too_big(meta.len()));
+    }
+    let f = std::fs::File::open(path)
+        .map_err(|e| file_error(path, format!("cannot read file: {e}"), None))?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    f.take(max_bytes.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(|e| file_error(path, format!("cannot read file: {e}"), None))?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(too_big(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
 
 /// One XML element with its position in its source file.
 #[derive(Debug, Clone)]
@@ -89,6 +192,10 @@ struct Parser<'a> {
     file: Arc<PathBuf>,
     /// Entities declared in the DOCTYPE's internal subset.
     entities: Vec<(String, String)>,
+    /// Bytes entity expansion may still produce.
+    expansion_left: u64,
+    /// The whole budget, for the message.
+    expansion_max: u64,
 }
 
 fn err_at(
@@ -288,6 +395,24 @@ impl<'a> Parser<'a> {
         let body = String::from_utf8_lossy(&self.src[start + 1..self.pos]).into_owned();
         self.bump();
         if let Some((_, v)) = self.entities.iter().find(|(k, _)| *k == body) {
+            // Bounded, as browsers' parsers bound it: a short entity referenced many
+            // times must not expand to gigabytes.
+            if v.len() as u64 > self.expansion_left {
+                return Err(ModelError {
+                    location: Location {
+                        file: (*self.file).clone(),
+                        line: l,
+                        column: c,
+                        element: element.to_string(),
+                    },
+                    message: format!(
+                        "expanding '&{body};' here exceeds the limit of {} bytes read and expanded per model",
+                        self.expansion_max
+                    ),
+                    hint: Some("--max-model-bytes raises the limit".into()),
+                });
+            }
+            self.expansion_left -= v.len() as u64;
             out.push_str(v);
             return Ok(());
         }
@@ -492,8 +617,23 @@ impl<'a> Parser<'a> {
     }
 }
 
-/// Parse XML text; `file` is used for locations only.
+/// Parse XML text; `file` is used for locations only. Entity expansion is
+/// bounded by [`DEFAULT_MAX_MODEL_BYTES`].
 pub fn parse_str(src: &str, file: &Path) -> Result<Node, ModelError> {
+    parse_str_within(src, file, &mut Budget::default())
+}
+
+/// Parse XML text, charging the text produced by entity expansion to `budget`.
+/// Line ends are normalised first as XML §2.11 says (CR LF and a lone CR become LF).
+pub fn parse_str_within(src: &str, file: &Path, budget: &mut Budget) -> Result<Node, ModelError> {
+    let normalised;
+    let src = if src.contains('\r') {
+        normalised = src.replace("\r\n", "\n").replace('\r', "\n");
+        normalised.as_str()
+    } else {
+        src
+    };
+    let left = budget.left();
     let mut p = Parser {
         src: src.as_bytes(),
         pos: 0,
@@ -501,6 +641,8 @@ pub fn parse_str(src: &str, file: &Path) -> Result<Node, ModelError> {
         col: 1,
         file: Arc::new(file.to_path_buf()),
         entities: Vec::new(),
+        expansion_left: left,
+        expansion_max: budget.max_bytes,
     };
     // skip a UTF-8 byte order mark
     if p.starts_with("\u{feff}") {
@@ -509,27 +651,49 @@ pub fn parse_str(src: &str, file: &Path) -> Result<Node, ModelError> {
     if !p.skip_misc("")? {
         return Err(p.error("", "no root element (empty or truncated file)"));
     }
-    let root = p.element("", 0)?;
+    let root = p.element("", 0);
+    budget.used_bytes += left - p.expansion_left;
+    let root = root?;
     if p.skip_misc(&root.name)? {
         return Err(p.error(&root.name, "content after the root element"));
     }
     Ok(root)
 }
 
-/// Read and parse an XML file.
+/// Read and parse an XML file within a fresh [`Budget::default`].
 pub fn parse_file(path: &Path) -> Result<Node, ModelError> {
-    let bytes = std::fs::read(path).map_err(|e| ModelError {
-        location: Location {
-            file: path.to_path_buf(),
-            line: 0,
-            column: 0,
-            element: String::new(),
-        },
-        message: format!("cannot read file: {e}"),
-        hint: None,
+    parse_file_within(path, &mut Budget::default())
+}
+
+/// Read and parse an XML file, charging its bytes (and its entity expansion) and
+/// one file to `budget`; over either limit is an error naming the file.
+pub fn parse_file_within(path: &Path, budget: &mut Budget) -> Result<Node, ModelError> {
+    budget.files += 1;
+    if budget.files > budget.max_files {
+        return Err(file_error(
+            path,
+            format!(
+                "more than {} files read for one model (each include counts every time it is met)",
+                budget.max_files
+            ),
+            Some("an include loop or an include bomb: check the file= attributes".into()),
+        ));
+    }
+    let left = budget.left();
+    let bytes = read_bounded(path, left, "--max-model-bytes").map_err(|mut e| {
+        if let Some((size, _)) = e.message.split_once(", over the limit")
+            && left < budget.max_bytes
+        {
+            e.message = format!(
+                "{size}, over the {left} bytes left of the limit of {} bytes per model (all its files and entity expansion together)",
+                budget.max_bytes
+            );
+        }
+        e
     })?;
+    budget.used_bytes += bytes.len() as u64;
     let src = String::from_utf8_lossy(&bytes);
-    parse_str(&src, path)
+    parse_str_within(&src, path, budget)
 }
 
 #[cfg(test)]
