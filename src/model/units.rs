@@ -58,6 +58,156 @@ pub const KNOWN_UNITS: &[&str] = &[
     "S",
 ];
 
+/// The physical dimension of a JSBSim unit name. A unit may have more than one:
+/// JSBSim's `LBS` is a mass (weights, tank contents) and a force (thrust), and its
+/// `LBS/SEC` a mass flow and a force rate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UnitDim {
+    /// m, ft, in, cm, km.
+    Length,
+    /// m², ft², in², cm².
+    Area,
+    /// m³, ft³, in³, cc, litre, gallon.
+    Volume,
+    /// kg, lb, slug.
+    Mass,
+    /// N, lbf (`LBS`).
+    Force,
+    /// kg·m², slug·ft².
+    Inertia,
+    /// rad, deg.
+    Angle,
+    /// rad/s, deg/s, rpm.
+    AngularRate,
+    /// m/s, ft/s, kt.
+    Speed,
+    /// N/m, lbf/ft (springs).
+    Stiffness,
+    /// N·s/m, lbf·s/ft (dampers).
+    Damping,
+    /// N·s²/m², lbf·s²/ft² (square-law dampers).
+    Damping2,
+    /// kg/s, lb/s, lb/min.
+    MassFlow,
+    /// N/s, lbf/s.
+    ForceRate,
+    /// Pa, psf, psi, inHg, atm.
+    Pressure,
+    /// W, hp.
+    Power,
+    /// N·m, ft·lbf.
+    Torque,
+    /// Specific fuel consumption: lb/(hp·h), kg/(kW·h).
+    Sfc,
+    /// lb/gal, kg/l.
+    Density,
+    /// s.
+    Time,
+}
+
+impl UnitDim {
+    /// A short name for messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            UnitDim::Length => "a length",
+            UnitDim::Area => "an area",
+            UnitDim::Volume => "a volume",
+            UnitDim::Mass => "a mass",
+            UnitDim::Force => "a force",
+            UnitDim::Inertia => "a moment of inertia",
+            UnitDim::Angle => "an angle",
+            UnitDim::AngularRate => "an angular rate",
+            UnitDim::Speed => "a speed",
+            UnitDim::Stiffness => "a spring stiffness",
+            UnitDim::Damping => "a damping coefficient",
+            UnitDim::Damping2 => "a square-law damping coefficient",
+            UnitDim::MassFlow => "a mass flow",
+            UnitDim::ForceRate => "a force rate",
+            UnitDim::Pressure => "a pressure",
+            UnitDim::Power => "a power",
+            UnitDim::Torque => "a torque",
+            UnitDim::Sfc => "a specific fuel consumption",
+            UnitDim::Density => "a density",
+            UnitDim::Time => "a time",
+        }
+    }
+    /// Example units of this dimension, for hints.
+    pub fn examples(self) -> &'static str {
+        match self {
+            UnitDim::Length => "M, FT or IN",
+            UnitDim::Area => "M2 or FT2",
+            UnitDim::Volume => "M3, FT3, IN3, LTR or GAL",
+            UnitDim::Mass => "KG, LBS or SLUG",
+            UnitDim::Force => "N or LBS",
+            UnitDim::Inertia => "KG*M2 or SLUG*FT2",
+            UnitDim::Angle => "DEG or RAD",
+            UnitDim::AngularRate => "RAD/SEC, DEG/SEC or RPM",
+            UnitDim::Speed => "M/S, FT/SEC or KTS",
+            UnitDim::Stiffness => "N/M or LBS/FT",
+            UnitDim::Damping => "N/M/SEC or LBS/FT/SEC",
+            UnitDim::Damping2 => "N/M2/SEC2 or LBS/FT2/SEC2",
+            UnitDim::MassFlow => "KG/SEC or LBS/SEC",
+            UnitDim::ForceRate => "N/SEC or LBS/SEC",
+            UnitDim::Pressure => "PA, PSF, PSI or INHG",
+            UnitDim::Power => "WATTS or HP",
+            UnitDim::Torque => "N*M or FT*LBS",
+            UnitDim::Sfc => "LBS/HP*HR or KG/KW*HR",
+            UnitDim::Density => "LBS/GAL or KG/L",
+            UnitDim::Time => "SEC",
+        }
+    }
+}
+
+/// The dimensions of a JSBSim unit name (upper case), or `None` for a unit fq does
+/// not know. Covers every name of [`KNOWN_UNITS`] and of JSBSim's conversion table.
+pub fn unit_dims(unit: &str) -> Option<&'static [UnitDim]> {
+    use UnitDim::*;
+    Some(match unit {
+        "FT" | "IN" | "M" | "CM" | "KM" => &[Length],
+        "FT2" | "M2" | "IN2" | "CM2" => &[Area],
+        "FT3" | "M3" | "IN3" | "CC" | "LTR" | "GAL" => &[Volume],
+        "LBS" | "LB" => &[Mass, Force],
+        "KG" | "SLUG" => &[Mass],
+        "N" => &[Force],
+        "SLUG*FT2" | "KG*M2" => &[Inertia],
+        "DEG" | "RAD" => &[Angle],
+        "RAD/SEC" | "DEG/SEC" | "RPM" => &[AngularRate],
+        "KTS" | "KT" | "FT/SEC" | "FT/S" | "FPS" | "M/S" | "M/SEC" | "KM/SEC" => &[Speed],
+        "LBS/FT" | "N/M" => &[Stiffness],
+        "LBS/FT/SEC" | "N/M/SEC" => &[Damping],
+        "LBS/FT2/SEC2" | "N/M2/SEC2" => &[Damping2],
+        "LBS/SEC" => &[MassFlow, ForceRate],
+        "KG/SEC" | "KG/MIN" | "LBS/MIN" => &[MassFlow],
+        "N/SEC" => &[ForceRate],
+        "PSF" | "LBS/FT2" | "PA" | "N/M2" | "PSI" | "INHG" | "ATM" => &[Pressure],
+        "HP" | "WATTS" | "W" => &[Power],
+        "FT*LB" | "LB*FT" | "LBSFT" | "FT*LBS" | "N*M" => &[Torque],
+        "LBS/HR/HP" | "LBS/HP*HR" | "KG/KW*HR" => &[Sfc],
+        "LBS/GAL" | "KG/L" => &[Density],
+        "SEC" | "S" => &[Time],
+        _ => return None,
+    })
+}
+
+/// A located error unless `unit` (a `unit=` value) can measure `dim`; an empty or
+/// unknown unit passes here (unknown units are reported by the conversion).
+pub fn check_dimension(node: &Node, unit: &str, dim: UnitDim) -> Result<(), ModelError> {
+    let u = unit.trim().to_ascii_uppercase();
+    match unit_dims(&u) {
+        Some(d) if !d.contains(&dim) => Err(node.error_hint(
+            format!(
+                "<{}>: unit '{unit}' is {}, but <{}> is {}",
+                node.name,
+                d[0].name(),
+                node.name,
+                dim.name()
+            ),
+            format!("use {}", dim.examples()),
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Parse a finite number, with a located error otherwise.
 pub fn parse_num(node: &Node, s: &str) -> Result<f64, ModelError> {
     let t = s.trim();
@@ -153,6 +303,30 @@ pub fn convert(node: &Node, v: f64, from: &str, to: &str) -> Result<f64, ModelEr
     let t = to.trim().to_ascii_uppercase();
     if f == t || f.is_empty() {
         return Ok(v);
+    }
+    // Every load-time conversion passes here, and the target unit says what the
+    // element measures: a unit= of another dimension is a located error, not a
+    // silently applied factor (`<wingarea unit="HP">`).
+    if let (Some(fd), Some(td)) = (unit_dims(&f), unit_dims(&t))
+        && !fd.iter().any(|d| td.contains(d))
+    {
+        return Err(node.error_hint(
+            format!(
+                "<{}>: unit '{}' is {}, but <{}> is {}",
+                node.name,
+                from.trim(),
+                fd[0].name(),
+                node.name,
+                td.iter().map(|d| d.name()).collect::<Vec<_>>().join(" or ")
+            ),
+            format!(
+                "use {}",
+                td.iter()
+                    .map(|d| d.examples())
+                    .collect::<Vec<_>>()
+                    .join(", or ")
+            ),
+        ));
     }
     let out = if let Some(k) = jsbsim_pair(&f, &t) {
         v * k
