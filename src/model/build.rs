@@ -54,6 +54,57 @@ fn unknown_element(node: &Node, parent: &str, known: &[&str]) -> ModelError {
     }
 }
 
+/// Refuse a mass model no aircraft can have: a given moment of inertia that is not
+/// positive, a total mass that is not positive, or a total inertia tensor (about the
+/// CG, point masses and tanks included) that is not positive definite.
+fn check_mass(mb: &Node, mm: &MassModel) -> Result<(), ModelError> {
+    for name in ["ixx", "iyy", "izz"] {
+        if let Some(e) = mb.child(name) {
+            let v = super::units::num(e)?;
+            if v <= 0.0 {
+                return Err(e.error_hint(
+                    format!("<{name}> is {v}: a moment of inertia must be positive"),
+                    "give the aircraft's inertia about its empty-weight CG",
+                ));
+            }
+        }
+    }
+    if let Some(e) = mb.child("emptywt")
+        && super::units::num(e)? < 0.0
+    {
+        return Err(e.error("<emptywt> is negative: a weight cannot be"));
+    }
+    for p in mb.children_named("pointmass") {
+        if let Some(e) = p.child("weight")
+            && super::units::num(e)? < 0.0
+        {
+            return Err(e.error("<weight> of a point mass is negative: a weight cannot be"));
+        }
+    }
+    let (w, _, j) = mm.totals();
+    if !(w > 0.0 && w.is_finite()) {
+        let at = mb.child("emptywt").unwrap_or(mb);
+        return Err(at.error_hint(
+            format!("the total mass is {w} lb: it must be positive"),
+            "give <emptywt> (or point masses) with a positive weight",
+        ));
+    }
+    // A model that gives no inertia at all loads (JSBSim takes zero; `fq check` can
+    // summarise it) and is refused when it is to be trimmed; one that gives it must
+    // give a tensor a rigid body can have.
+    let given = ["ixx", "iyy", "izz"].iter().any(|n| mb.child(n).is_some());
+    if given && !super::mass::positive_definite(&j) {
+        return Err(mb.error_hint(
+            format!(
+                "the inertia tensor about the CG is not positive definite (ixx {:.6e}, iyy {:.6e}, izz {:.6e}, products ixy {:.6e}, ixz {:.6e}, iyz {:.6e} slug·ft²): no rigid body has it",
+                j[0][0], j[1][1], j[2][2], j[0][1], j[0][2], j[1][2]
+            ),
+            "check <ixx>, <iyy>, <izz> and the products <ixy>, <ixz>, <iyz> (|ixz| must be below √(ixx·izz))",
+        ));
+    }
+    Ok(())
+}
+
 /// Load and compile within the default limits ([`Budget::default`]).
 pub fn build(path: &Path) -> Result<Aircraft, ModelError> {
     build_within(path, &mut Budget::default())
@@ -114,9 +165,21 @@ pub fn build_within(path: &Path, budget: &mut Budget) -> Result<Aircraft, ModelE
             _ => {}
         }
     }
+    // A reference length or area that is given must be positive: a chord of 0 made
+    // every moment coefficient infinite and still trimmed "converged".
+    for (name, v) in [("wingarea", sw), ("wingspan", bw), ("chord", cbar)] {
+        if let Some(e) = met.child(name)
+            && v <= 0.0
+        {
+            return Err(e.error_hint(
+                format!("<{name}> is {v}: it must be positive"),
+                "give the reference value of the wing (JSBSim's metrics)",
+            ));
+        }
+    }
     if sw <= 0.0 || bw <= 0.0 || cbar <= 0.0 {
         b.notes.push(format!(
-            "{}: wing area, span or chord missing or not positive",
+            "{}: wing area, span or chord missing; the model cannot be trimmed or assessed",
             met.location()
         ));
     }
@@ -177,6 +240,8 @@ pub fn build_within(path: &Path, budget: &mut Budget) -> Result<Aircraft, ModelE
             b.system(c)?;
         }
     }
+
+    check_mass(mb, &mass_model)?;
 
     // ---- aerodynamics
     let aero = root

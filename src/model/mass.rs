@@ -69,6 +69,23 @@ fn inertia_matrix(node: &Node) -> Result<M3, ModelError> {
     )
 }
 
+/// Whether a symmetric 3×3 inertia tensor is positive definite (Sylvester's
+/// criterion: every leading principal minor positive), with a relative tolerance of
+/// 1e-12 so that the rounding of a valid tensor does not trip it.
+pub fn positive_definite(j: &M3) -> bool {
+    let scale = j[0][0].abs().max(j[1][1].abs()).max(j[2][2].abs());
+    let m1 = j[0][0];
+    let m2 = j[0][0] * j[1][1] - j[0][1] * j[1][0];
+    let m3 = j[0][0] * (j[1][1] * j[2][2] - j[1][2] * j[2][1])
+        - j[0][1] * (j[1][0] * j[2][2] - j[1][2] * j[2][0])
+        + j[0][2] * (j[1][0] * j[2][1] - j[1][1] * j[2][0]);
+    let tol = 1e-12;
+    scale.is_finite()
+        && m1 > tol * scale
+        && m2 > tol * scale * scale
+        && m3 > tol * scale * scale * scale
+}
+
 /// JSBSim's StructuralToBody, feet: r relative to the CG, x fwd, y right, z down.
 pub fn structural_to_body(r_in: [f64; 3], cg_in: [f64; 3]) -> [f64; 3] {
     [
