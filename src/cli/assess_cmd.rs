@@ -56,13 +56,40 @@ pub fn run(a: &AssessArgs) -> crate::Result<i32> {
     let ac = condition::load_model(&a.condition)?;
     let (spec, _source) = condition::trim_spec(&a.condition, &ac)?;
     let criteria = match &a.criteria {
-        Some(p) => CriteriaSet::load(p)?,
+        Some(p) => CriteriaSet::from_toml_str(
+            &condition::read_input_text(p, "--criteria")?,
+            &p.display().to_string(),
+        )?,
         None => CriteriaSet::default_mil_f_8785c()?,
     };
+    // --category is a Category only: "D" is not to be taken as a flight phase's name.
+    let category = match a.category.as_deref() {
+        Some(c) if matches!(c.trim().to_ascii_uppercase().as_str(), "A" | "B" | "C") => {
+            Some(Category::parse(c)?)
+        }
+        Some(c) => {
+            return Err(crate::Error::Usage(format!(
+                "--category {c}: expected A, B or C (use --phase for a flight phase such as cruise)"
+            )));
+        }
+        None => None,
+    };
     let req = ClassRequest {
-        class: a.class.as_deref().map(AircraftClass::parse).transpose()?,
-        category: a.category.as_deref().map(Category::parse).transpose()?,
-        phase: a.phase.as_deref().map(FlightPhase::parse).transpose()?,
+        class: a
+            .class
+            .as_deref()
+            .map(|c| {
+                AircraftClass::parse(c).map_err(|e| crate::Error::Usage(format!("--class: {e}")))
+            })
+            .transpose()?,
+        category,
+        phase: a
+            .phase
+            .as_deref()
+            .map(|p| {
+                FlightPhase::parse(p).map_err(|e| crate::Error::Usage(format!("--phase: {e}")))
+            })
+            .transpose()?,
     };
     let auto_compare = a.compare.is_none();
     let compare_path = a.compare.clone().or_else(|| {
@@ -72,7 +99,7 @@ pub fn run(a: &AssessArgs) -> crate::Result<i32> {
     });
     let comparison = match compare_path {
         Some(p) => {
-            let text = std::fs::read_to_string(&p).map_err(|e| crate::Error::io(&p, e))?;
+            let text = condition::read_input_text(&p, "--compare")?;
             Some(
                 serde_json::from_str::<serde_json::Value>(&text).map_err(|e| {
                     crate::Error::Usage(format!(
@@ -96,14 +123,13 @@ pub fn run(a: &AssessArgs) -> crate::Result<i32> {
     let result = pipeline::analyse_trim(&ctx, t, &criteria, &req)?;
     let report = crate::report::build(&ac, &result, comparison);
     if let Some(dir) = &a.out {
-        std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
         let files = crate::report::write_out_dir(&report, &ctx, &result, &criteria, dir)?;
         for f in files {
-            eprintln!("wrote {}", f.display());
+            errln!("wrote {}", f.display());
         }
     }
     if a.json {
-        println!("{}", crate::report::json(&report));
+        outln!("{}", crate::report::json(&report));
     } else {
         let color = match a.color {
             ColorChoice::Always => true,
@@ -112,7 +138,7 @@ pub fn run(a: &AssessArgs) -> crate::Result<i32> {
                 std::io::stdout().is_terminal() && std::env::var_os("NO_COLOR").is_none()
             }
         };
-        print!("{}", crate::report::text(&report, color));
+        out!("{}", crate::report::text(&report, color));
     }
     let worst = result.assessment.overall_level.unwrap_or(4);
     Ok(if worst <= a.require { 0 } else { 1 })

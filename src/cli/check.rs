@@ -17,9 +17,9 @@ const COMMANDS: [(&str, &str); 7] = [
 ];
 
 /// Print the summary; returns the exit code (0) or the load error.
-pub fn run(model: &Path) -> crate::Result<i32> {
-    let ac = Aircraft::load(model)?;
-    print!("{}", summary(&ac));
+pub fn run(model: &Path, max_model_bytes: Option<u64>) -> crate::Result<i32> {
+    let ac = super::condition::load_aircraft(model, max_model_bytes)?;
+    out!("{}", summary(&ac));
     Ok(0)
 }
 

@@ -67,6 +67,56 @@ pub struct ConditionArgs {
     /// CG x override, structural frame (aft from the model origin): 16.8m, 640in.
     #[arg(long, allow_hyphen_values = true)]
     pub cg_x: Option<String>,
+    /// Cap on the bytes read for the model, all its files and entity expansion
+    /// together (default 64 MiB; at most 1000 files are read whatever this says).
+    #[arg(long, value_name = "BYTES")]
+    pub max_model_bytes: Option<u64>,
+}
+
+/// The altitudes fq accepts, m: the range of the US Standard Atmosphere 1976 that
+/// [`crate::atmosphere::isa`] models (−5 km to 86 km geometric).
+pub const ALTITUDE_RANGE_M: (f64, f64) = (-5000.0, 86_000.0);
+/// The largest true airspeed fq accepts, m/s (about Mach 10 at sea level; far beyond
+/// the subsonic and supersonic aerodynamic tables of any JSBSim model).
+pub const MAX_TAS_M_S: f64 = 3000.0;
+/// The masses fq accepts for `--mass` and `--pointmass`, kg: a 1 g model to ten
+/// times the heaviest aircraft flown (An-225, 640 t).
+pub const MASS_RANGE_KG: (f64, f64) = (1e-3, 1e7);
+/// The largest `--cg-x` magnitude fq accepts, m.
+pub const MAX_CG_X_M: f64 = 1000.0;
+/// The largest bank angle of a turn, and of `--hold-bank`, deg.
+pub const MAX_BANK_DEG: f64 = 85.0;
+/// The largest held sideslip, deg.
+pub const MAX_SIDESLIP_DEG: f64 = 45.0;
+
+/// Load a model within `--max-model-bytes` (or the default cap).
+pub fn load_aircraft(model: &Path, max_model_bytes: Option<u64>) -> crate::Result<Aircraft> {
+    match max_model_bytes {
+        Some(0) => Err(usage("--max-model-bytes must be positive")),
+        Some(n) => Aircraft::load_limited(model, n),
+        None => Aircraft::load(model),
+    }
+}
+
+/// Read a whole input file (`--ic`, `--criteria`, `--compare`): a regular file of at
+/// most [`crate::model::xml::DEFAULT_MAX_MODEL_BYTES`], as UTF-8 text.
+pub fn read_input_text(path: &Path, option: &str) -> crate::Result<String> {
+    let bytes = crate::model::xml::read_bounded(
+        path,
+        crate::model::xml::DEFAULT_MAX_MODEL_BYTES,
+        &format!("a smaller {option} file"),
+    )
+    .map_err(|mut e| {
+        e.message = format!("{option}: {}", e.message);
+        e
+    })?;
+    String::from_utf8(bytes).map_err(|e| {
+        usage(format!(
+            "{option} {}: not UTF-8 text (byte {})",
+            path.display(),
+            e.utf8_error().valid_up_to()
+        ))
+    })
 }
 
 /// Gravity model on the command line.
@@ -83,6 +133,41 @@ pub fn context<'a>(
     args: &ConditionArgs,
     ac: &'a Aircraft,
 ) -> crate::Result<crate::eom::Context<'a>> {
+    // A model without a reference area, span or chord loads (for `fq check`) but cannot
+    // be trimmed: its coefficients and the trim's scaled residuals divide by them.
+    let m = &ac.metrics;
+    for (name, v) in [
+        ("wingarea", m.wing_area),
+        ("wingspan", m.wingspan),
+        ("chord", m.chord),
+    ] {
+        if !(v > 0.0 && v.is_finite()) {
+            return Err(ModelError {
+                location: Location {
+                    file: ac.path.clone(),
+                    line: 0,
+                    column: 0,
+                    element: "fdm_config/metrics".into(),
+                },
+                message: format!("the model has no positive <{name}>: it cannot be trimmed"),
+                hint: Some(format!("add <{name}> to <metrics>")),
+            }
+            .into());
+        }
+    }
+    if !crate::model::mass::positive_definite(&ac.mass.inertia) {
+        return Err(ModelError {
+            location: Location {
+                file: ac.path.clone(),
+                line: 0,
+                column: 0,
+                element: "fdm_config/mass_balance".into(),
+            },
+            message: "the model gives no inertia tensor (or none a rigid body can have): it cannot be trimmed".into(),
+            hint: Some("add <ixx>, <iyy>, <izz> (and <ixz>) to <mass_balance>".into()),
+        }
+        .into());
+    }
     let mut ctx = crate::eom::Context::new(ac)?;
     ctx.gravity = match args.gravity {
         GravityChoice::Standard => crate::eom::Gravity::Standard,
@@ -95,15 +180,46 @@ fn usage(msg: impl Into<String>) -> crate::Error {
     crate::Error::Usage(msg.into())
 }
 
+/// A CLI quantity in SI, finite, with the option named in every error.
 fn q(s: &str, d: Dimension, flag: &str) -> crate::Result<f64> {
-    if d == Dimension::Length && s.trim().to_ascii_lowercase().ends_with("in") {
-        let v = &s.trim()[..s.trim().len() - 2];
-        return v
+    let t = s.trim();
+    let v = if d == Dimension::Length && t.to_ascii_lowercase().ends_with("in") {
+        t[..t.len() - 2]
+            .trim()
             .parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
             .map(|x| x * units::IN)
-            .map_err(|_| usage(format!("--{flag} {s}: not a number")));
+            .ok_or_else(|| usage(format!("--{flag} {s}: not a finite number of inches")))?
+    } else {
+        units::parse_quantity(s, d).map_err(|e| usage(format!("--{flag} {e}")))?
+    };
+    if !v.is_finite() {
+        return Err(usage(format!(
+            "--{flag} {s}: out of range (not finite in SI units)"
+        )));
     }
-    units::parse_quantity(s, d).map_err(|e| usage(format!("--{flag} {e}")))
+    Ok(v)
+}
+
+/// [`q`], then a range check naming the option and the range.
+fn q_in(
+    s: &str,
+    d: Dimension,
+    flag: &str,
+    (lo, hi): (f64, f64),
+    unit: &str,
+    k: f64,
+) -> crate::Result<f64> {
+    let v = q(s, d, flag)?;
+    if !(lo..=hi).contains(&v) {
+        return Err(usage(format!(
+            "--{flag} {s}: out of range; fq accepts {} to {} {unit}",
+            lo / k,
+            hi / k
+        )));
+    }
+    Ok(v)
 }
 
 /// An initial condition read from a JSBSim reset file.
@@ -120,91 +236,84 @@ pub struct InitialCondition {
 }
 
 /// Read a JSBSim initial-condition file (`<initialize>` with altitude, vt/vc/ve/mach/ubody, gamma).
+///
+/// Read with the model's XML reader, so a value's text is read whole as XML defines
+/// it (character references, comments and CDATA inside it), within the same size and
+/// file-type limits as a model, and every error is located.
 pub fn read_ic(path: &Path) -> crate::Result<InitialCondition> {
-    use quick_xml::events::Event;
-    let text = std::fs::read_to_string(path).map_err(|e| crate::Error::io(path, e))?;
-    let mut reader = quick_xml::Reader::from_str(&text);
-    let mut stack: Vec<(String, Option<String>)> = Vec::new();
+    let root = crate::model::xml::parse_file(path).map_err(|mut e| {
+        if e.location.line == 0 {
+            e.message = format!("--ic: {}", e.message);
+        }
+        e
+    })?;
     let mut alt = None;
     let mut speed = None;
     let mut gamma = 0.0;
     let mut uvw = [None, None, None];
-    let loc = |pos: usize, el: &str| {
-        let line = text[..pos.min(text.len())].matches('\n').count() + 1;
-        Location {
-            file: path.to_path_buf(),
-            line,
-            column: 1,
-            element: el.to_string(),
+    // Document order, innermost elements with text: a later value replaces an earlier one.
+    fn walk<'n>(n: &'n crate::model::xml::Node, out: &mut Vec<&'n crate::model::xml::Node>) {
+        out.push(n);
+        for c in &n.children {
+            walk(c, out);
         }
-    };
-    loop {
-        let pos = reader.buffer_position() as usize;
-        match reader.read_event() {
-            Err(e) => {
-                return Err(ModelError {
-                    location: loc(pos, ""),
-                    message: format!("not well-formed XML: {e}"),
-                    hint: None,
-                }
-                .into());
+    }
+    let mut nodes = Vec::new();
+    walk(&root, &mut nodes);
+    for n in nodes {
+        let raw = n.trimmed();
+        if raw.is_empty()
+            || !matches!(
+                n.name.as_str(),
+                "altitude"
+                    | "altitudeMSL"
+                    | "vt"
+                    | "vc"
+                    | "ve"
+                    | "mach"
+                    | "ubody"
+                    | "vbody"
+                    | "wbody"
+                    | "gamma"
+            )
+        {
+            continue;
+        }
+        let bad = |m: String| -> crate::Error {
+            n.error_hint(m, "use a number with a unit= attribute JSBSim knows")
+                .into()
+        };
+        let v: f64 = raw
+            .parse()
+            .map_err(|_| bad(format!("<{}>: '{raw}' is not a number", n.name)))?;
+        if !v.is_finite() {
+            return Err(bad(format!("<{}>: '{raw}' is not finite", n.name)));
+        }
+        // The unit's dimension must be the element's: a speed in degrees is an error.
+        let conv = |default: &str, dim: crate::model::units::UnitDim| -> crate::Result<f64> {
+            let u = n.attr("unit").unwrap_or(default);
+            crate::model::units::check_dimension(n, u, dim)?;
+            let out = units::jsbsim_factor(u)
+                .map(|f| v * f)
+                .ok_or_else(|| bad(format!("<{}>: unknown unit '{u}'", n.name)))?;
+            if out.is_finite() {
+                Ok(out)
+            } else {
+                Err(bad(format!("<{}>: '{raw}' overflows in SI units", n.name)))
             }
-            Ok(Event::Eof) => break,
-            Ok(Event::Start(s)) => {
-                let name = s.name().as_ref().to_string();
-                let unit = s
-                    .attributes()
-                    .flatten()
-                    .find(|a| a.key.as_ref() == "unit")
-                    .map(|a| a.value.to_string());
-                stack.push((name, unit));
-            }
-            Ok(Event::End(_)) => {
-                stack.pop();
-            }
-            Ok(Event::Text(t)) => {
-                let Some((name, unit)) = stack.last() else {
-                    continue;
-                };
-                let raw = t.as_ref().trim().to_string();
-                if raw.is_empty() {
-                    continue;
-                }
-                let bad = |m: String| -> crate::Error {
-                    ModelError {
-                        location: loc(pos, name),
-                        message: m,
-                        hint: Some("use a number with a unit= attribute JSBSim knows".into()),
-                    }
-                    .into()
-                };
-                let v: f64 = raw
-                    .parse()
-                    .map_err(|_| bad(format!("'{raw}' is not a number")))?;
-                if !v.is_finite() {
-                    return Err(bad(format!("'{raw}' is not finite")));
-                }
-                let unit_or = |default: &str| unit.clone().unwrap_or_else(|| default.to_string());
-                let conv = |default: &str| -> crate::Result<f64> {
-                    let u = unit_or(default);
-                    units::jsbsim_factor(&u)
-                        .map(|f| v * f)
-                        .ok_or_else(|| bad(format!("unknown unit '{u}'")))
-                };
-                match name.as_str() {
-                    "altitude" | "altitudeMSL" => alt = Some(conv("FT")?),
-                    "vt" => speed = Some(SpeedSpec::Tas(conv("FT/SEC")?)),
-                    "vc" => speed = Some(SpeedSpec::Cas(conv("KTS")?)),
-                    "ve" => speed = Some(SpeedSpec::Eas(conv("KTS")?)),
-                    "mach" => speed = Some(SpeedSpec::Mach(v)),
-                    "ubody" => uvw[0] = Some(conv("FT/SEC")?),
-                    "vbody" => uvw[1] = Some(conv("FT/SEC")?),
-                    "wbody" => uvw[2] = Some(conv("FT/SEC")?),
-                    "gamma" => gamma = conv("DEG")?,
-                    _ => {}
-                }
-            }
-            Ok(_) => {}
+        };
+        use crate::model::units::UnitDim as D;
+        match n.name.as_str() {
+            "altitude" | "altitudeMSL" => alt = Some(conv("FT", D::Length)?),
+            "vt" => speed = Some(SpeedSpec::Tas(conv("FT/SEC", D::Speed)?)),
+            "vc" => speed = Some(SpeedSpec::Cas(conv("KTS", D::Speed)?)),
+            "ve" => speed = Some(SpeedSpec::Eas(conv("KTS", D::Speed)?)),
+            "mach" => speed = Some(SpeedSpec::Mach(v)),
+            "ubody" => uvw[0] = Some(conv("FT/SEC", D::Speed)?),
+            "vbody" => uvw[1] = Some(conv("FT/SEC", D::Speed)?),
+            "wbody" => uvw[2] = Some(conv("FT/SEC", D::Speed)?),
+            "gamma" => gamma = conv("DEG", D::Angle)?,
+            _ => {}
         }
     }
     if speed.is_none() && uvw[0].is_some() {
@@ -219,9 +328,9 @@ pub fn read_ic(path: &Path) -> crate::Result<InitialCondition> {
         ModelError {
             location: Location {
                 file: path.to_path_buf(),
-                line: 1,
-                column: 1,
-                element: "initialize".into(),
+                line: root.line,
+                column: root.column,
+                element: root.name.clone(),
             },
             message: format!("no {what} in the initial-condition file"),
             hint: Some(format!("add <{what}> or give it on the command line")),
@@ -247,7 +356,7 @@ pub fn default_ic(model: &Path) -> Option<PathBuf> {
 
 /// Load the model and apply the mass overrides.
 pub fn load_model(args: &ConditionArgs) -> crate::Result<Aircraft> {
-    let mut ac = Aircraft::load(&args.model)?;
+    let mut ac = load_aircraft(&args.model, args.max_model_bytes)?;
     let mut points = Vec::new();
     for pm in &args.pointmass {
         let (n, m) = pm
@@ -259,25 +368,42 @@ pub fn load_model(args: &ConditionArgs) -> crate::Result<Aircraft> {
             .ok()
             .filter(|&n| n >= 1)
             .ok_or_else(|| usage(format!("--pointmass {pm}: N is a number from 1")))?;
-        points.push((n - 1, q(m, Dimension::Mass, "pointmass")?));
+        let m = q(m, Dimension::Mass, "pointmass")?;
+        if !(m == 0.0 || (MASS_RANGE_KG.0..=MASS_RANGE_KG.1).contains(&m)) {
+            return Err(usage(format!(
+                "--pointmass {pm}: out of range; fq accepts 0 or {} to {} kg",
+                MASS_RANGE_KG.0, MASS_RANGE_KG.1
+            )));
+        }
+        points.push((n - 1, m));
+    }
+    if let Some(f) = args.fuel
+        && !(f.is_finite() && (0.0..=1.0).contains(&f))
+    {
+        return Err(usage(format!(
+            "--fuel {f}: a fraction of the file's tank contents, from 0 to 1"
+        )));
     }
     if args.fuel.is_some() || !points.is_empty() {
         ac.set_loading(args.fuel, &points)?;
     }
     let mass = match &args.mass {
-        Some(m) => {
-            let m = q(m, Dimension::Mass, "mass")?;
-            if m.is_nan() || m <= 0.0 {
-                return Err(usage("--mass must be positive"));
-            }
-            Some(m)
-        }
+        Some(m) => Some(q_in(m, Dimension::Mass, "mass", MASS_RANGE_KG, "kg", 1.0)?),
         None => None,
     };
     let cg_x = args
         .cg_x
         .as_deref()
-        .map(|x| q(x, Dimension::Length, "cg-x"))
+        .map(|x| {
+            q_in(
+                x,
+                Dimension::Length,
+                "cg-x",
+                (-MAX_CG_X_M, MAX_CG_X_M),
+                "m",
+                1.0,
+            )
+        })
         .transpose()?;
     if mass.is_some() || cg_x.is_some() {
         // Moves the model's own CG and mass too, so the moments are transferred to the new CG.
@@ -297,8 +423,19 @@ pub fn trim_spec(args: &ConditionArgs, ac: &Aircraft) -> crate::Result<(TrimSpec
     });
     let ic = ic_path.as_deref().map(read_ic).transpose()?;
     let altitude = match (&args.alt, &ic) {
-        (Some(a), _) => q(a, Dimension::Length, "alt")?,
-        (None, Some(ic)) => ic.altitude,
+        (Some(a), _) => q_in(a, Dimension::Length, "alt", ALTITUDE_RANGE_M, "m", 1.0)?,
+        (None, Some(ic)) => {
+            if !(ALTITUDE_RANGE_M.0..=ALTITUDE_RANGE_M.1).contains(&ic.altitude) {
+                return Err(usage(format!(
+                    "{}: altitude {} m out of range; fq accepts {} to {} m",
+                    ic.path.display(),
+                    ic.altitude,
+                    ALTITUDE_RANGE_M.0,
+                    ALTITUDE_RANGE_M.1
+                )));
+            }
+            ic.altitude
+        }
         (None, None) => {
             return Err(usage(
                 "no altitude: give --alt (e.g. --alt 12880m) or --ic reset.xml",
@@ -322,6 +459,16 @@ pub fn trim_spec(args: &ConditionArgs, ac: &Aircraft) -> crate::Result<(TrimSpec
     };
     let mut spec = TrimSpec::level(altitude, speed);
     let vt = spec.true_airspeed();
+    let speed_from = match (&args.speed, &ic) {
+        (Some(s), _) => format!("--speed {s}"),
+        (None, Some(ic)) => format!("the speed of {}", ic.path.display()),
+        (None, None) => "the speed".into(),
+    };
+    if !(vt.is_finite() && vt > 0.0 && vt <= MAX_TAS_M_S) {
+        return Err(usage(format!(
+            "{speed_from}: a true airspeed of {vt} m/s at {altitude} m is out of range; fq accepts up to {MAX_TAS_M_S} m/s"
+        )));
+    }
     spec.gamma = match (&args.gamma, &args.climb_rate) {
         (Some(g), _) => q(g, Dimension::Angle, "gamma")?,
         (None, Some(rc)) => {
@@ -336,19 +483,34 @@ pub fn trim_spec(args: &ConditionArgs, ac: &Aircraft) -> crate::Result<(TrimSpec
         (None, None) => ic.as_ref().map(|i| i.gamma).unwrap_or(0.0),
     };
     if spec.gamma.abs() > 80f64.to_radians() {
-        return Err(usage("the flight-path angle must be within ±80°"));
+        let from = match (&args.gamma, &args.climb_rate, &ic) {
+            (Some(g), _, _) => format!("--gamma {g}"),
+            (None, Some(rc), _) => format!("--climb-rate {rc}"),
+            (None, None, Some(ic)) => format!("<gamma> in {}", ic.path.display()),
+            _ => "the flight-path angle".into(),
+        };
+        return Err(usage(format!(
+            "{from}: the flight-path angle {:.2}° must be within ±80°",
+            spec.gamma.to_degrees()
+        )));
     }
     if let Some(b) = &args.bank {
         let bank = q(b, Dimension::Angle, "bank")?;
-        if bank.abs() >= 85f64.to_radians() {
-            return Err(usage("--bank must be within ±85°"));
+        if bank.abs() >= MAX_BANK_DEG.to_radians() {
+            return Err(usage(format!(
+                "--bank {b}: must be within ±{MAX_BANK_DEG}°"
+            )));
         }
         spec.manoeuvre = Manoeuvre::Turn { bank, rate: None };
     }
     if let Some(n) = &args.load_factor {
+        let text = n;
         let n = q(n, Dimension::LoadFactor, "load-factor")?;
-        if n.is_nan() || n < 1.0 {
-            return Err(usage("--load-factor of a level turn must be at least 1"));
+        let n_max = 1.0 / MAX_BANK_DEG.to_radians().cos();
+        if !(1.0..n_max).contains(&n) {
+            return Err(usage(format!(
+                "--load-factor {text}: a level turn needs 1 <= n < {n_max:.2} (bank below {MAX_BANK_DEG}°)"
+            )));
         }
         spec.manoeuvre = Manoeuvre::Turn {
             rate: None,
@@ -363,10 +525,26 @@ pub fn trim_spec(args: &ConditionArgs, ac: &Aircraft) -> crate::Result<(TrimSpec
         spec.manoeuvre = Manoeuvre::Pullup { load_factor: n };
     }
     if let Some(b) = &args.hold_bank {
-        spec.lateral = Lateral::Bank(q(b, Dimension::Angle, "hold-bank")?);
+        let lim = MAX_BANK_DEG.to_radians();
+        spec.lateral = Lateral::Bank(q_in(
+            b,
+            Dimension::Angle,
+            "hold-bank",
+            (-lim, lim),
+            "deg",
+            units::DEG,
+        )?);
     }
     if let Some(b) = &args.hold_sideslip {
-        spec.lateral = Lateral::Sideslip(q(b, Dimension::Angle, "hold-sideslip")?);
+        let lim = MAX_SIDESLIP_DEG.to_radians();
+        spec.lateral = Lateral::Sideslip(q_in(
+            b,
+            Dimension::Angle,
+            "hold-sideslip",
+            (-lim, lim),
+            "deg",
+            units::DEG,
+        )?);
     }
     for &e in &args.engine_out {
         if e == 0 || e > ac.n_engines() {
@@ -379,7 +557,9 @@ pub fn trim_spec(args: &ConditionArgs, ac: &Aircraft) -> crate::Result<(TrimSpec
     }
     if let Some(f) = args.flaps {
         if !(0.0..=1.0).contains(&f) {
-            return Err(usage("--flaps is a normalised command from 0 to 1"));
+            return Err(usage(format!(
+                "--flaps {f}: a normalised command from 0 to 1"
+            )));
         }
         spec.controls.flaps = f;
     }

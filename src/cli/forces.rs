@@ -1,7 +1,7 @@
 //! `fq forces MODEL --alt .. --speed .. --alpha ..`: one evaluation of the
 //! model's forces and moments, for checking a model by hand.
 
-use crate::model::{AirState, Aircraft, Controls, MAX_ENGINES};
+use crate::model::{AirState, Controls, MAX_ENGINES};
 use crate::units::{DEG, Dimension, parse_quantity, parse_speed};
 use std::path::PathBuf;
 
@@ -46,6 +46,20 @@ pub struct ForcesArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Cap on the bytes read for the model (default 64 MiB); see `fq trim --help`.
+    #[arg(long, value_name = "BYTES")]
+    pub max_model_bytes: Option<u64>,
+}
+
+fn angle(s: &str, name: &str) -> crate::Result<f64> {
+    let v = parse_quantity(s, Dimension::Angle)
+        .map_err(|e| crate::Error::Usage(format!("--{name} {e}")))?;
+    if !(v.is_finite() && v.abs() <= std::f64::consts::PI) {
+        return Err(crate::Error::Usage(format!(
+            "--{name} {s}: out of range; fq accepts -180 to 180 deg"
+        )));
+    }
+    Ok(v)
 }
 
 fn rate(s: &str) -> crate::Result<f64> {
@@ -77,10 +91,19 @@ fn control(name: &str, v: f64, lo: f64) -> crate::Result<f64> {
 
 /// Evaluate and print; returns the exit code.
 pub fn run(args: &ForcesArgs) -> crate::Result<i32> {
-    let alt = parse_quantity(&args.alt, Dimension::Length).map_err(crate::Error::Usage)?;
-    let speed = parse_speed(&args.speed).map_err(crate::Error::Usage)?;
-    let alpha = parse_quantity(&args.alpha, Dimension::Angle).map_err(crate::Error::Usage)?;
-    let beta = parse_quantity(&args.beta, Dimension::Angle).map_err(crate::Error::Usage)?;
+    let (lo, hi) = super::condition::ALTITUDE_RANGE_M;
+    let alt = parse_quantity(&args.alt, Dimension::Length)
+        .map_err(|e| crate::Error::Usage(format!("--alt {e}")))?;
+    if !(lo..=hi).contains(&alt) {
+        return Err(crate::Error::Usage(format!(
+            "--alt {}: out of range; fq accepts {lo} to {hi} m",
+            args.alt
+        )));
+    }
+    let speed =
+        parse_speed(&args.speed).map_err(|e| crate::Error::Usage(format!("--speed {e}")))?;
+    let alpha = angle(&args.alpha, "alpha")?;
+    let beta = angle(&args.beta, "beta")?;
     let pqr = [rate(&args.p)?, rate(&args.q)?, rate(&args.r)?];
     let mut c = Controls {
         elevator: control("elevator", args.elevator, -1.0)?,
@@ -89,9 +112,16 @@ pub fn run(args: &ForcesArgs) -> crate::Result<i32> {
         ..Controls::default()
     };
     c.throttle = [control("throttle", args.throttle, 0.0)?; MAX_ENGINES];
-    let ac = Aircraft::load(&args.model)?;
     let air = crate::atmosphere::isa(alt);
     let v = crate::atmosphere::tas_of(speed, &air);
+    let max_v = super::condition::MAX_TAS_M_S;
+    if !(v.is_finite() && v > 0.0 && v <= max_v) {
+        return Err(crate::Error::Usage(format!(
+            "--speed {}: a true airspeed of {v} m/s at {alt} m is out of range; fq accepts up to {max_v} m/s",
+            args.speed
+        )));
+    }
+    let ac = super::condition::load_aircraft(&args.model, args.max_model_bytes)?;
     let uvw = [
         v * alpha.cos() * beta.cos(),
         v * beta.sin(),
@@ -118,12 +148,12 @@ pub fn run(args: &ForcesArgs) -> crate::Result<i32> {
             "controls": c,
             "evaluation": ev,
         });
-        println!(
+        outln!(
             "{}",
             serde_json::to_string_pretty(&doc).map_err(|e| crate::Error::Usage(e.to_string()))?
         );
     } else {
-        println!(
+        outln!(
             "{}: h = {:.1} m, V = {:.3} m/s, M = {:.4}, q̄ = {:.2} Pa, α = {:.3}°, β = {:.3}°",
             ac.name,
             alt,
@@ -133,15 +163,17 @@ pub fn run(args: &ForcesArgs) -> crate::Result<i32> {
             ev.alpha.to_degrees(),
             ev.beta.to_degrees()
         );
-        println!("{:<12} {:>14} {:>14} {:>14}", "", "x", "y", "z");
-        let row =
-            |n: &str, v: [f64; 3]| println!("{n:<12} {:>14.2} {:>14.2} {:>14.2}", v[0], v[1], v[2]);
-        row("aero F, N", ev.aero_force);
-        row("prop F, N", ev.prop_force);
-        row("aero M, N·m", ev.aero_moment);
-        row("prop M, N·m", ev.prop_moment);
-        row("total F, N", ev.force());
-        row("total M, N·m", ev.moment());
+        outln!("{:<12} {:>14} {:>14} {:>14}", "", "x", "y", "z");
+        for (n, v) in [
+            ("aero F, N", ev.aero_force),
+            ("prop F, N", ev.prop_force),
+            ("aero M, N·m", ev.aero_moment),
+            ("prop M, N·m", ev.prop_moment),
+            ("total F, N", ev.force()),
+            ("total M, N·m", ev.moment()),
+        ] {
+            outln!("{n:<12} {:>14.2} {:>14.2} {:>14.2}", v[0], v[1], v[2]);
+        }
     }
     Ok(0)
 }

@@ -35,7 +35,7 @@ pub struct LineariseArgs {
     /// Print a MATLAB/Octave script defining A, B, C, D and the names.
     #[arg(long)]
     pub mat: bool,
-    /// Discretise with a zero-order hold at this step (s).
+    /// Discretise with a zero-order hold at this step (s, up to 100).
     #[arg(long)]
     pub dt: Option<f64>,
 }
@@ -72,12 +72,7 @@ pub fn run(a: &LineariseArgs) -> crate::Result<i32> {
     let modes = crate::modes::analyse(&lin, &t, ac.metrics.wingspan, ac.metrics.chord)?;
     let mut ss = pick(&lin, a.form).clone();
     if let Some(dt) = a.dt {
-        if !(dt > 0.0 && dt.is_finite()) {
-            return Err(crate::Error::Usage(
-                "--dt must be a positive step in seconds".into(),
-            ));
-        }
-        ss = ss.discretise(dt);
+        ss = ss.try_discretise(dt)?;
     }
     if a.json {
         let names = |v: &Vec<crate::linearise::Signal>| {
@@ -107,7 +102,7 @@ pub fn run(a: &LineariseArgs) -> crate::Result<i32> {
             "trim": t,
             "forms": lin,
         });
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
         return Ok(0);
     }
     if a.csv {
@@ -117,20 +112,21 @@ pub fn run(a: &LineariseArgs) -> crate::Result<i32> {
             .chain(ss.inputs.iter())
             .map(|s| format!("{} [{}]", s.name, s.unit))
             .collect();
-        println!("row,{}", hdr.join(","));
+        outln!("row,{}", hdr.join(","));
         for i in 0..ss.a.nrows() {
             let vals: Vec<String> = (0..ss.a.ncols())
                 .map(|j| format!("{:e}", ss.a[(i, j)]))
                 .chain((0..ss.b.ncols()).map(|j| format!("{:e}", ss.b[(i, j)])))
                 .collect();
-            println!("d{}/dt,{}", ss.states[i].name, vals.join(","));
+            outln!("d{}/dt,{}", ss.states[i].name, vals.join(","));
         }
         return Ok(0);
     }
     if a.mat {
-        println!(
+        outln!(
             "% fq linearisation of {} ({}), states and inputs in SI",
-            ac.name, ss.form
+            ac.name,
+            ss.form
         );
         let q = |v: &Vec<crate::linearise::Signal>| {
             v.iter()
@@ -138,13 +134,13 @@ pub fn run(a: &LineariseArgs) -> crate::Result<i32> {
                 .collect::<Vec<_>>()
                 .join(", ")
         };
-        println!(
+        outln!(
             "states = {{{}}};\ninputs = {{{}}};\noutputs = {{{}}};",
             q(&ss.states),
             q(&ss.inputs),
             q(&ss.outputs)
         );
-        print!(
+        out!(
             "{}{}{}{}",
             mat_text("A", &ss.a),
             mat_text("B", &ss.b),
@@ -153,11 +149,15 @@ pub fn run(a: &LineariseArgs) -> crate::Result<i32> {
         );
         return Ok(0);
     }
-    println!(
+    outln!(
         "{} — {} about the trim at {:.1} m, V {:.3} m/s (Mach {:.4})",
-        ac.name, ss.form, t.spec.altitude, t.vt, t.mach
+        ac.name,
+        ss.form,
+        t.spec.altitude,
+        t.vt,
+        t.mach
     );
-    println!(
+    outln!(
         "states: {}",
         ss.states
             .iter()
@@ -165,7 +165,7 @@ pub fn run(a: &LineariseArgs) -> crate::Result<i32> {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    println!(
+    outln!(
         "inputs: {}",
         ss.inputs
             .iter()
@@ -173,29 +173,34 @@ pub fn run(a: &LineariseArgs) -> crate::Result<i32> {
             .collect::<Vec<_>>()
             .join(", ")
     );
-    println!("A =");
+    outln!("A =");
     for i in 0..ss.a.nrows() {
         let r: Vec<String> = (0..ss.a.ncols())
             .map(|j| format!("{:>11.4e}", ss.a[(i, j)]))
             .collect();
-        println!("  {:>8} {}", ss.states[i].name, r.join(" "));
+        outln!("  {:>8} {}", ss.states[i].name, r.join(" "));
     }
-    println!("B =");
+    outln!("B =");
     for i in 0..ss.b.nrows() {
         let r: Vec<String> = (0..ss.b.ncols())
             .map(|j| format!("{:>11.4e}", ss.b[(i, j)]))
             .collect();
-        println!("  {:>8} {}", ss.states[i].name, r.join(" "));
+        outln!("  {:>8} {}", ss.states[i].name, r.join(" "));
     }
-    println!(
+    outln!(
         "largest relative error estimate of A: {:.2e}",
         lin.max_relative_error
     );
-    println!("modes:");
+    outln!("modes:");
     for m in &modes.modes {
-        println!(
+        outln!(
             "  {:<18} {:>10.5} {:+10.5}i  wn {:>8.4} rad/s  zeta {:>8.4}  confidence {:.2}",
-            m.name, m.eigenvalue[0], m.eigenvalue[1], m.wn_rad_s, m.zeta, m.confidence
+            m.name,
+            m.eigenvalue[0],
+            m.eigenvalue[1],
+            m.wn_rad_s,
+            m.zeta,
+            m.confidence
         );
     }
     Ok(0)

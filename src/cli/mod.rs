@@ -5,6 +5,49 @@
 //! a trim that does not converge, a numerical failure).
 use clap::{Parser, Subcommand};
 use std::ffi::OsString;
+use std::io::Write;
+
+/// `print!` that returns an error from the enclosing function when stdout cannot be
+/// written (a full disk, a closed stream), where `print!` would panic.
+macro_rules! out {
+    ($($t:tt)*) => {
+        $crate::cli::write_stream(false, format_args!($($t)*))?
+    };
+}
+/// `println!` that returns an error instead of panicking; see [`out!`].
+macro_rules! outln {
+    () => {
+        $crate::cli::write_stream(false, format_args!("\n"))?
+    };
+    ($($t:tt)*) => {
+        $crate::cli::write_stream(false, format_args!("{}\n", format_args!($($t)*)))?
+    };
+}
+/// `eprintln!` that returns an error instead of panicking; see [`out!`].
+macro_rules! errln {
+    ($($t:tt)*) => {
+        $crate::cli::write_stream(true, format_args!("{}\n", format_args!($($t)*)))?
+    };
+}
+
+/// Write to stdout (or stderr), a failure as [`crate::Error::Io`] naming the stream.
+pub fn write_stream(stderr: bool, args: std::fmt::Arguments<'_>) -> crate::Result<()> {
+    let r = if stderr {
+        std::io::stderr().lock().write_fmt(args)
+    } else {
+        std::io::stdout().lock().write_fmt(args)
+    };
+    r.map_err(|e| crate::Error::io(if stderr { "stderr" } else { "stdout" }, e))
+}
+
+/// Print an error line on stderr, or on stdout if stderr cannot be written.
+fn report_error(msg: &str) {
+    if writeln!(std::io::stderr(), "{msg}").is_err() {
+        let mut o = std::io::stdout().lock();
+        let _ = writeln!(o, "{msg}");
+        let _ = o.flush();
+    }
+}
 
 pub mod assess_cmd;
 pub mod check;
@@ -36,6 +79,10 @@ pub enum Command {
     Check {
         /// JSBSim FDM XML file.
         model: std::path::PathBuf,
+        /// Cap on the bytes read for the model, all its files and entity expansion
+        /// together (default 64 MiB; at most 1000 files are read whatever this says).
+        #[arg(long, value_name = "BYTES")]
+        max_model_bytes: Option<u64>,
     },
     /// Forces and moments of the model at one state.
     Forces(forces::ForcesArgs),
@@ -63,14 +110,25 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
         Ok(c) => c,
         Err(e) => {
             let code = if e.use_stderr() { 2 } else { 0 };
-            let _ = e.print();
+            let stream = if e.use_stderr() { "stderr" } else { "stdout" };
+            let printed = e.print().and_then(|()| std::io::stdout().flush());
+            if let Err(w) = printed {
+                report_error(&format!("error: {stream}: {w}"));
+                return 2;
+            }
             return code;
         }
     };
-    match run(cli, &args) {
+    let result = run(cli, &args).and_then(|code| {
+        std::io::stdout()
+            .flush()
+            .map_err(|e| crate::Error::io("stdout", e))?;
+        Ok(code)
+    });
+    match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e}");
+            report_error(&format!("error: {e}"));
             2
         }
     }
@@ -78,7 +136,10 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
 
 fn run(cli: Cli, args: &[OsString]) -> crate::Result<i32> {
     match cli.command {
-        Command::Check { model } => check::run(&model),
+        Command::Check {
+            model,
+            max_model_bytes,
+        } => check::run(&model, max_model_bytes),
         Command::Forces(a) => forces::run(&a),
         Command::Assess(a) => assess_cmd::run(&a),
         Command::Trim(a) => trim_cmd::run(&a),

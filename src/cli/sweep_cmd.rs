@@ -375,7 +375,7 @@ fn run_sweep(r: &SweepRunArgs, raw_args: &[OsString]) -> crate::Result<i32> {
             files.push((format!("{prefix}{name}"), bytes));
         }
         if std::env::var_os("FQ_SWEEP_TIMING").is_some() {
-            eprintln!(
+            errln!(
                 "timing: compute {:.3} s, track+grade {:.3} s, render {:.3} s",
                 t_compute.as_secs_f64(),
                 (t_finish - t_compute).as_secs_f64(),
@@ -391,9 +391,9 @@ fn run_sweep(r: &SweepRunArgs, raw_args: &[OsString]) -> crate::Result<i32> {
     }
     output::write_dir_atomic(&out, &files)?;
     for l in &lines {
-        println!("{l}");
+        outln!("{l}");
     }
-    println!(
+    outln!(
         "wrote {} ({} files) in {:.2} s",
         out.display(),
         files.len(),
@@ -512,7 +512,7 @@ fn merge(m: &MergeArgs) -> crate::Result<i32> {
     let s = sweep::finish(raw, &criteria)?;
     let files = output::files(&s, &criteria);
     output::write_dir_atomic(&m.out, &files)?;
-    println!("{}", summary_line(&s));
-    println!("wrote {} ({} files)", m.out.display(), files.len());
+    outln!("{}", summary_line(&s));
+    outln!("wrote {} ({} files)", m.out.display(), files.len());
     exit_code(s.n_trimmed() > 0, s.worst_level(), require)
 }

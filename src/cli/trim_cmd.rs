@@ -41,22 +41,25 @@ pub fn run(a: &TrimArgs) -> crate::Result<i32> {
             "converged": t.converged(),
             "trim": t,
         });
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
     } else {
-        println!(
+        outln!(
             "{} — trim at {:.1} m, V {:.3} m/s (Mach {:.4}), from the {source}",
-            ac.name, t.spec.altitude, t.vt, t.mach
+            ac.name,
+            t.spec.altitude,
+            t.vt,
+            t.mach
         );
-        print!("{}", t.diagnostics());
+        out!("{}", t.diagnostics());
         for (n, v) in &t.surfaces {
-            println!("    {n:<28} {v:>12.6}");
+            outln!("    {n:<28} {v:>12.6}");
         }
-        println!("  Jacobian condition number {:.3e}", t.jacobian_condition);
+        outln!("  Jacobian condition number {:.3e}", t.jacobian_condition);
     }
     if t.converged() {
         Ok(0)
     } else {
-        eprintln!(
+        errln!(
             "error: cannot trim: {}",
             t.diagnostics().lines().next().unwrap_or("")
         );
@@ -131,34 +134,37 @@ fn table(a: &TrimArgs) -> crate::Result<i32> {
             .iter()
             .map(|(l, t)| serde_json::json!({"label": l, "converged": t.converged(), "trim": t}))
             .collect();
-        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+        outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
     } else {
         let w = 22;
-        print!("{:<26}{:>16}", "Parameter", "Limits");
+        out!("{:<26}{:>16}", "Parameter", "Limits");
         for (l, _) in &columns {
-            print!("{l:>w$}");
+            out!("{l:>w$}");
         }
-        println!();
-        let row =
-            |name: &str, limits: String, f: &dyn Fn(&crate::trim::TrimPoint) -> Option<f64>| {
-                print!("{name:<26}{limits:>16}");
-                for (_, t) in &columns {
-                    match f(t) {
-                        Some(v) => print!("{v:>w$.2}"),
-                        None => print!("{:>w$}", "-"),
-                    }
+        outln!();
+        let row = |name: &str,
+                   limits: String,
+                   f: &dyn Fn(&crate::trim::TrimPoint) -> Option<f64>|
+         -> crate::Result<()> {
+            out!("{name:<26}{limits:>16}");
+            for (_, t) in &columns {
+                match f(t) {
+                    Some(v) => out!("{v:>w$.2}"),
+                    None => out!("{:>w$}", "-"),
                 }
-                println!();
-            };
+            }
+            outln!();
+            Ok(())
+        };
         row("Angle of attack, deg", "-".into(), &|t| {
             Some(t.evaluation.alpha.to_degrees())
-        });
+        })?;
         row("Sideslip, deg", "-".into(), &|t| {
             Some(t.evaluation.beta.to_degrees())
-        });
+        })?;
         row("Bank, deg", "-".into(), &|t| {
             Some(t.state[crate::eom::idx::PHI].to_degrees())
-        });
+        })?;
         for (name, prop) in SURFACES {
             let lim = surface_limits(&ac, prop)
                 .map(|(l, h)| format!("[{l:.0}, {h:.0}]"))
@@ -167,22 +173,22 @@ fn table(a: &TrimArgs) -> crate::Result<i32> {
                 &format!("{} deflection, deg", capitalise(name)),
                 lim,
                 &|t| t.surface(prop).map(f64::to_degrees),
-            );
+            )?;
         }
         let ne = ac.n_engines().min(crate::model::MAX_ENGINES);
         row("Throttle setting", "[0, 1]".into(), &|t| {
             (0..ne)
                 .find(|&e| t.controls.engine_running[e])
                 .map(|e| t.controls.throttle[e])
-        });
-        print!("{:<26}{:>16}", "Converged", "");
+        })?;
+        out!("{:<26}{:>16}", "Converged", "");
         for (_, t) in &columns {
-            print!("{:>w$}", if t.converged() { "yes" } else { "NO" });
+            out!("{:>w$}", if t.converged() { "yes" } else { "NO" });
         }
-        println!();
+        outln!();
         for (l, t) in &columns {
             if !t.converged() {
-                eprintln!("{l}: cannot trim: {}", t.diagnostics());
+                errln!("{l}: cannot trim: {}", t.diagnostics());
             }
         }
     }

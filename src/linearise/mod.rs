@@ -40,6 +40,13 @@ pub const INPUTS: [(&str, &str); 7] = [
     ("w_gust", "m/s"),
 ];
 
+/// The largest zero-order-hold step [`StateSpace::try_discretise`] accepts, s: well
+/// beyond the longest period of interest (a phugoid of ~100 s) and small enough that
+/// `exp(A·dt)` stays finite for the modes of an aircraft.
+pub const MAX_DT_S: f64 = 100.0;
+/// The most squarings the discretisation does (a scaling of 2⁻⁶⁴).
+pub const MAX_SQUARINGS: i32 = 64;
+
 /// A continuous-time state-space model ẋ = A x + B u, y = C x + D u, every matrix
 /// with its state, input and output names and units. Matrices are row-major.
 #[derive(Debug, Clone, Serialize)]
@@ -89,6 +96,22 @@ impl StateSpace {
         self.states.iter().position(|s| s.name == name)
     }
     /// Zero-order-hold discretisation at step `dt` (s): x[k+1] = Φ x[k] + Γ u[k].
+    /// [`StateSpace::discretise`] with the step checked: positive, at most
+    /// [`MAX_DT_S`], and every entry of the result finite; an error names `--dt`.
+    pub fn try_discretise(&self, dt: f64) -> crate::Result<StateSpace> {
+        if !(dt.is_finite() && dt > 0.0 && dt <= MAX_DT_S) {
+            return Err(crate::Error::Usage(format!(
+                "--dt {dt}: the step must be positive and at most {MAX_DT_S} s"
+            )));
+        }
+        let out = self.discretise(dt);
+        if !(out.a.iter().chain(out.b.iter()).all(|v| v.is_finite())) {
+            return Err(crate::Error::Usage(format!(
+                "--dt {dt}: the discrete matrices overflow at this step (an unstable mode grows beyond f64); use a smaller step"
+            )));
+        }
+        Ok(out)
+    }
     pub fn discretise(&self, dt: f64) -> StateSpace {
         let n = self.a.nrows();
         let m = self.b.ncols();
@@ -97,8 +120,11 @@ impl StateSpace {
         big.view_mut((0, 0), (n, n)).copy_from(&(&self.a * dt));
         big.view_mut((0, n), (n, m)).copy_from(&(&self.b * dt));
         let norm = big.amax() * (n + m) as f64;
+        // The number of squarings comes from the input: bounded, so a huge step
+        // cannot loop for ever (1e307 s gave i32::MAX squarings). Beyond the bound the
+        // result overflows; `try_discretise` reports that.
         let s = if norm > 0.5 {
-            (norm / 0.5).log2().ceil() as i32
+            ((norm / 0.5).log2().ceil()).min(MAX_SQUARINGS as f64) as i32
         } else {
             0
         };
