@@ -291,21 +291,9 @@ pub fn json(report: &Report) -> String {
     })
 }
 
-/// Write `bytes` to `dir/name` atomically: `dir/name.tmp`, then a rename.
-fn write_atomic(dir: &Path, name: &str, bytes: &[u8]) -> crate::Result<PathBuf> {
-    let path = dir.join(name);
-    let tmp = dir.join(format!("{name}.tmp"));
-    std::fs::write(&tmp, bytes).map_err(|e| crate::Error::io(&tmp, e))?;
-    std::fs::rename(&tmp, &path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        crate::Error::io(&path, e)
-    })?;
-    Ok(path)
-}
-
 /// `index.html` of an assessed point: the report as text and every plot inline, in one
 /// self-contained page (the same page layout as `fq sweep`'s).
-fn index_html(report: &Report, dir: &Path, plots: &[PlotFile]) -> String {
+fn index_html(report: &Report, files: &[(String, Vec<u8>)], plots: &[PlotFile]) -> String {
     let c = &report.condition;
     let meta = vec![
         (
@@ -337,13 +325,13 @@ fn index_html(report: &Report, dir: &Path, plots: &[PlotFile]) -> String {
     let mut notes = Vec::new();
     for p in plots {
         match &p.skipped {
-            None => match std::fs::read_to_string(dir.join(p.file)) {
-                Ok(svg) => sections.push(crate::sweep::html::HtmlSection {
+            None => match files.iter().find(|(n, _)| n == p.file) {
+                Some((_, svg)) => sections.push(crate::sweep::html::HtmlSection {
                     title: p.title.to_string(),
-                    svg,
+                    svg: String::from_utf8_lossy(svg).into_owned(),
                     caption: p.file.to_string(),
                 }),
-                Err(e) => notes.push(format!("{}: could not be read back: {e}", p.file)),
+                None => notes.push(format!("{}: missing from the output", p.file)),
             },
             Some(why) => notes.push(format!("{} not drawn: {why}", p.title)),
         }
@@ -382,15 +370,17 @@ pub fn write_out_dir(
     criteria: &CriteriaSet,
     dir: &Path,
 ) -> crate::Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir).map_err(|e| crate::Error::io(dir, e))?;
-    let mut written = vec![write_atomic(dir, "report.json", json(report).as_bytes())?];
+    // The whole set is built in memory, then written as one directory
+    // (`write_dir_atomic`): a reader sees the old set or the new one, never a mix,
+    // and files of an earlier run that this one does not write are gone.
+    let mut files: Vec<(String, Vec<u8>)> = vec![("report.json".into(), json(report).into_bytes())];
     let mut plots = Vec::new();
 
     let svgs = plots::all(report, ctx, r, criteria);
     for p in svgs {
         let skipped = match p.svg {
             Ok(svg) => {
-                written.push(write_atomic(dir, p.file, svg.as_bytes())?);
+                files.push((p.file.to_string(), svg.into_bytes()));
                 None
             }
             Err(why) => Some(why),
@@ -401,27 +391,23 @@ pub fn write_out_dir(
             skipped,
         });
     }
-    // The CAP chart comes from the criteria module, which writes its own file.
     let cap_title = "CAP chart: short-period frequency against n/alpha";
     let cap_skipped = match r.modes.get("short_period") {
         Some(sp) if r.modes.n_alpha_g_per_rad.is_finite() && r.modes.n_alpha_g_per_rad > 0.0 => {
             match crate::criteria::Category::parse(&r.assessment.category) {
-                Ok(cat) => {
-                    let path = dir.join("cap.svg");
-                    match crate::criteria::cap_chart_svg(
-                        criteria,
-                        cat,
-                        &[(r.modes.n_alpha_g_per_rad, sp.wn_rad_s)],
-                        &path,
-                    ) {
-                        Ok(()) => {
-                            written.push(path);
-                            None
-                        }
-                        Err(e @ crate::Error::Io { .. }) => return Err(e),
-                        Err(e) => Some(e.to_string()),
+                Ok(cat) => match cap_chart_bytes(
+                    criteria,
+                    cat,
+                    (r.modes.n_alpha_g_per_rad, sp.wn_rad_s),
+                    dir,
+                ) {
+                    Ok(svg) => {
+                        files.push(("cap.svg".into(), svg));
+                        None
                     }
-                }
+                    Err(e @ crate::Error::Io { .. }) => return Err(e),
+                    Err(e) => Some(e.to_string()),
+                },
                 Err(e) => Some(e.to_string()),
             }
         }
@@ -437,8 +423,40 @@ pub fn write_out_dir(
         },
     );
     let md = markdown(report, &plots);
-    written.push(write_atomic(dir, "report.md", md.as_bytes())?);
-    let page = index_html(report, dir, &plots);
-    written.push(write_atomic(dir, "index.html", page.as_bytes())?);
-    Ok(written)
+    files.push(("report.md".into(), md.into_bytes()));
+    let page = index_html(report, &files, &plots);
+    files.push(("index.html".into(), page.into_bytes()));
+    crate::sweep::output::write_dir_atomic(dir, &files)?;
+    Ok(files.iter().map(|(n, _)| dir.join(n)).collect())
+}
+
+/// The CAP chart's SVG. The criteria module writes it to a path, so it goes to a
+/// uniquely named file beside the output directory, is read back and removed
+/// (whatever happens), and reaches the output only through the atomic write.
+fn cap_chart_bytes(
+    criteria: &CriteriaSet,
+    cat: crate::criteria::Category,
+    point: (f64, f64),
+    dir: &Path,
+) -> crate::Result<Vec<u8>> {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let parent = dir
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    std::fs::create_dir_all(parent).map_err(|e| crate::Error::io(parent, e))?;
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_nanos())
+        .unwrap_or(0);
+    let tmp = parent.join(format!(
+        ".fq-cap-{}-{nanos}-{}.svg",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
+    let drawn = crate::criteria::cap_chart_svg(criteria, cat, &[point], &tmp);
+    let bytes = drawn.and_then(|()| std::fs::read(&tmp).map_err(|e| crate::Error::io(&tmp, e)));
+    let _ = std::fs::remove_file(&tmp);
+    bytes
 }
