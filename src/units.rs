@@ -162,7 +162,12 @@ pub fn parse_quantity(s: &str, dim: Dimension) -> Result<f64, String> {
             ));
         }
     };
-    Ok(v * f)
+    // A finite number can overflow in SI (1e308 km): that is out of range, not infinity.
+    let si = v * f;
+    if !si.is_finite() {
+        return Err(format!("'{s}' is out of range (it overflows in SI units)"));
+    }
+    Ok(si)
 }
 
 /// Parse a speed: `0.76M` (Mach), `250kt` or `250ktas` (TAS), `250kcas`, `250keas`, `230m/s` (TAS).
