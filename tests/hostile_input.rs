@@ -166,6 +166,56 @@ fn entity_bomb_stops_at_the_byte_limit() {
     assert!(t < Duration::from_secs(10), "took {t:?}");
 }
 
+/// Write `<fdm_config>` + `body` + `</fdm_config>` to a temporary file.
+fn model_file(dir: &Path, name: &str, body: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(
+        &p,
+        format!("<?xml version=\"1.0\"?>\n<fdm_config name=\"x\">\n{body}</fdm_config>\n"),
+    )
+    .expect("write");
+    p
+}
+
+/// Before: every element kept its whole path from the root, so 197 nested elements
+/// with 900-byte names and 2 million `<a/>` leaves under them (a 10 MB file) asked for
+/// 2·10⁶ × 178 kB = 356 GB. Paths are now capped at 512 bytes and a model at 250 000
+/// elements: a located error in under a second.
+#[test]
+fn tree_bomb_stops_at_the_element_limit() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let name = "n".repeat(900);
+    let open = format!("<{name}>").repeat(197);
+    let close = format!("</{name}>").repeat(197);
+    let leaves = "<a/>".repeat(2_000_000);
+    let p = model_file(
+        dir.path(),
+        "tree.xml",
+        &format!("<fileheader>{open}{leaves}{close}</fileheader>\n"),
+    );
+    let (o, t) = fq_timeout(&["check", s(&p)], 20);
+    let e = assert_error(&o, &["tree.xml:", "250000 elements"]);
+    assert!(
+        e.len() < 4000,
+        "the message carries a capped path: {} bytes",
+        e.len()
+    );
+    assert!(t < Duration::from_secs(10), "took {t:?}");
+}
+
+/// Before: the duplicate-attribute check compared each attribute with all before it,
+/// so one element with 2 million attributes (a 16 MB file) took ~10¹² comparisons.
+/// An element may now have 1000 attributes.
+#[test]
+fn attribute_bomb_is_refused() {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let attrs: String = (0..2_000_000).map(|i| format!(" a{i}=''")).collect();
+    let p = model_file(dir.path(), "attrs.xml", &format!("<fileheader{attrs}/>\n"));
+    let (o, t) = fq_timeout(&["check", s(&p)], 20);
+    assert_error(&o, &["attrs.xml:3:", "1000 attributes"]);
+    assert!(t < Duration::from_secs(10), "took {t:?}");
+}
+
 /// A declared entity used a few times still expands (JSBSim's systems/Autopilot.xml
 /// uses them): the limit bounds, it does not forbid.
 #[test]

@@ -23,6 +23,19 @@ pub const DEFAULT_MAX_MODEL_BYTES: u64 = 64 << 20;
 /// 10⁸.
 pub const MAX_MODEL_FILES: usize = 1000;
 
+/// Cap on the elements of one model, all files together: 250 000. The largest
+/// JSBSim 1.3.3 aircraft file (f22.xml) has about 1 300; an element costs at most
+/// about 1 kB in memory (its capped path included), so this bounds the tree at a
+/// few hundred MB whatever the file.
+pub const MAX_MODEL_ELEMENTS: usize = 250_000;
+/// Longest element or attribute name, bytes.
+pub const MAX_NAME_BYTES: usize = 1000;
+/// Most attributes on one element (JSBSim's have at most a handful).
+pub const MAX_ATTRIBUTES: usize = 1000;
+/// Longest element path kept for messages, bytes; a deeper path keeps its end,
+/// after an ellipsis, so that deep nesting cannot multiply memory.
+pub const MAX_PATH_BYTES: usize = 512;
+
 /// What one model (or one other input file) may still read: bytes and files.
 #[derive(Debug, Clone)]
 pub struct Budget {
@@ -34,6 +47,10 @@ pub struct Budget {
     pub max_files: usize,
     /// Files read so far.
     pub files: usize,
+    /// Elements that may be read, in total.
+    pub max_elements: usize,
+    /// Elements read so far.
+    pub elements: usize,
 }
 
 impl Default for Budget {
@@ -50,6 +67,8 @@ impl Budget {
             used_bytes: 0,
             max_files: MAX_MODEL_FILES,
             files: 0,
+            max_elements: MAX_MODEL_ELEMENTS,
+            elements: 0,
         }
     }
     fn left(&self) -> u64 {
@@ -184,6 +203,24 @@ impl Node {
     }
 }
 
+/// `parent/name`, kept to [`MAX_PATH_BYTES`] by eliding the start of the parent.
+fn join_path(parent: &str, name: &str) -> String {
+    if parent.is_empty() {
+        return name.to_string();
+    }
+    if parent.len() + 1 + name.len() <= MAX_PATH_BYTES {
+        return format!("{parent}/{name}");
+    }
+    let keep = MAX_PATH_BYTES
+        .saturating_sub(name.len() + 4)
+        .min(parent.len());
+    let mut start = parent.len() - keep;
+    while !parent.is_char_boundary(start) {
+        start += 1;
+    }
+    format!("…{}/{name}", &parent[start..])
+}
+
 struct Parser<'a> {
     src: &'a [u8],
     pos: usize,
@@ -196,6 +233,10 @@ struct Parser<'a> {
     expansion_left: u64,
     /// The whole budget, for the message.
     expansion_max: u64,
+    /// Elements this parse may still create.
+    elements_left: usize,
+    /// The whole element budget, for the message.
+    elements_max: usize,
 }
 
 fn err_at(
@@ -281,6 +322,12 @@ impl<'a> Parser<'a> {
         }
         if self.pos == start {
             return Err(self.error(element, "expected a name"));
+        }
+        if self.pos - start > MAX_NAME_BYTES {
+            return Err(self.error(
+                element,
+                format!("a name longer than {MAX_NAME_BYTES} bytes"),
+            ));
         }
         Ok(String::from_utf8_lossy(&self.src[start..self.pos]).into_owned())
     }
@@ -447,13 +494,16 @@ impl<'a> Parser<'a> {
             return Err(self.error(parent_path, "elements nested more than 200 deep"));
         }
         let (line, column) = (self.line, self.col);
+        if self.elements_left == 0 {
+            return Err(self.error(
+                parent_path,
+                format!("more than {} elements in one model", self.elements_max),
+            ));
+        }
+        self.elements_left -= 1;
         self.bump(); // '<'
         let name = self.name(parent_path)?;
-        let path = if parent_path.is_empty() {
-            name.clone()
-        } else {
-            format!("{parent_path}/{name}")
-        };
+        let path = join_path(parent_path, &name);
         let mut attrs = Vec::new();
         loop {
             self.skip_ws();
@@ -531,6 +581,12 @@ impl<'a> Parser<'a> {
                                 val.push_str(&String::from_utf8_lossy(&self.src[s..self.pos]));
                             }
                         }
+                    }
+                    if attrs.len() >= MAX_ATTRIBUTES {
+                        return Err(self.error(
+                            &path,
+                            format!("more than {MAX_ATTRIBUTES} attributes on one element"),
+                        ));
                     }
                     if attrs.iter().any(|(k, _)| *k == key) {
                         return Err(self.error(&path, format!("duplicate attribute '{key}'")));
@@ -643,7 +699,10 @@ pub fn parse_str_within(src: &str, file: &Path, budget: &mut Budget) -> Result<N
         entities: Vec::new(),
         expansion_left: left,
         expansion_max: budget.max_bytes,
+        elements_left: budget.max_elements.saturating_sub(budget.elements),
+        elements_max: budget.max_elements,
     };
+    let elements_before = p.elements_left;
     // skip a UTF-8 byte order mark
     if p.starts_with("\u{feff}") {
         p.pos += 3;
@@ -653,6 +712,7 @@ pub fn parse_str_within(src: &str, file: &Path, budget: &mut Budget) -> Result<N
     }
     let root = p.element("", 0);
     budget.used_bytes += left - p.expansion_left;
+    budget.elements += elements_before - p.elements_left;
     let root = root?;
     if p.skip_misc(&root.name)? {
         return Err(p.error(&root.name, "content after the root element"));
