@@ -104,7 +104,7 @@ pub fn read_input_text(path: &Path, option: &str) -> crate::Result<String> {
     let bytes = crate::model::xml::read_bounded(
         path,
         crate::model::xml::DEFAULT_MAX_MODEL_BYTES,
-        &format!("a smaller {option} file"),
+        "fq reads input files of at most 64 MiB; is this the right file?",
     )
     .map_err(|mut e| {
         e.message = format!("{option}: {}", e.message);
@@ -241,12 +241,8 @@ pub struct InitialCondition {
 /// it (character references, comments and CDATA inside it), within the same size and
 /// file-type limits as a model, and every error is located.
 pub fn read_ic(path: &Path) -> crate::Result<InitialCondition> {
-    let root = crate::model::xml::parse_file(path).map_err(|mut e| {
-        if e.location.line == 0 {
-            e.message = format!("--ic: {}", e.message);
-        }
-        e
-    })?;
+    let text = read_input_text(path, "--ic")?;
+    let root = crate::model::xml::parse_str(&text, path)?;
     let mut alt = None;
     let mut speed = None;
     let mut gamma = 0.0;

@@ -92,14 +92,14 @@ fn file_error(path: &Path, msg: impl Into<String>, hint: Option<String>) -> Mode
 /// Read a whole input file within a byte limit: only a regular file (a FIFO or a
 /// device such as `/dev/zero` is refused before it is opened, so nothing blocks),
 /// its size checked from the metadata before reading, and the read itself stopped
-/// at the limit in case the file grows meanwhile. `what` names the limit's option
-/// in the message.
-pub fn read_bounded(path: &Path, max_bytes: u64, what: &str) -> Result<Vec<u8>, ModelError> {
+/// at the limit in case the file grows meanwhile. `hint` says what to do about
+/// a file over the limit.
+pub fn read_bounded(path: &Path, max_bytes: u64, hint: &str) -> Result<Vec<u8>, ModelError> {
     let too_big = |len: u64| {
         file_error(
             path,
             format!("file is {len} bytes, over the limit of {max_bytes} bytes"),
-            Some(format!("{what} raises the limit")),
+            Some(hint.to_string()),
         )
     };
     let meta = std::fs::metadata(path)
@@ -740,7 +740,7 @@ pub fn parse_file_within(path: &Path, budget: &mut Budget) -> Result<Node, Model
         ));
     }
     let left = budget.left();
-    let bytes = read_bounded(path, left, "--max-model-bytes").map_err(|mut e| {
+    let bytes = read_bounded(path, left, "--max-model-bytes raises the limit").map_err(|mut e| {
         if let Some((size, _)) = e.message.split_once(", over the limit")
             && left < budget.max_bytes
         {
