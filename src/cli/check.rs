@@ -20,9 +20,10 @@ const COMMANDS: [(&str, &str); 7] = [
 pub fn run(
     model: &Path,
     format: Option<crate::export::sdsa_read::InputFormat>,
+    max_model_bytes: Option<u64>,
 ) -> crate::Result<i32> {
-    let ac = crate::export::sdsa_read::load_model_file(model, format)?;
-    print!("{}", summary(&ac));
+    let ac = crate::export::sdsa_read::load_model_file(model, format, max_model_bytes)?;
+    out!("{}", summary(&ac));
     Ok(0)
 }
 

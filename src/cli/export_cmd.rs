@@ -219,11 +219,11 @@ fn run_sdsa(a: &ExportSdsaArgs) -> crate::Result<i32> {
     // Written whole: an earlier export (it holds fq-export.txt) is replaced in one rename.
     crate::sweep::output::write_dir_atomic(out, &files)?;
     for w in &rep.warnings {
-        eprintln!("warning: {w}");
+        errln!("warning: {w}");
     }
     let mut quiet = rep.clone();
     quiet.warnings.clear();
-    print!("{}", sdsa::report_text(&set, &quiet));
-    println!("wrote {} ({} files)", out.display(), files.len());
+    out!("{}", sdsa::report_text(&set, &quiet));
+    outln!("wrote {} ({} files)", out.display(), files.len());
     Ok(0)
 }

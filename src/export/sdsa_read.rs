@@ -73,12 +73,24 @@ pub fn is_sdsa(path: &Path) -> bool {
 }
 
 /// Load a model file: JSBSim, or SDSA when asked or detected.
-pub fn load_model_file(path: &Path, format: Option<InputFormat>) -> crate::Result<Aircraft> {
+/// A JSBSim model is read within `max_model_bytes` (`--max-model-bytes`; default 64 MiB).
+pub fn load_model_file(
+    path: &Path,
+    format: Option<InputFormat>,
+    max_model_bytes: Option<u64>,
+) -> crate::Result<Aircraft> {
+    let jsbsim = || match max_model_bytes {
+        Some(0) => Err(crate::Error::Usage(
+            "--max-model-bytes must be positive".into(),
+        )),
+        Some(n) => Aircraft::load_limited(path, n),
+        None => Aircraft::load(path),
+    };
     match format {
         Some(InputFormat::Sdsa) => load(path),
-        Some(InputFormat::Jsbsim) => Aircraft::load(path),
+        Some(InputFormat::Jsbsim) => jsbsim(),
         None if is_sdsa(path) => load(path),
-        None => Aircraft::load(path),
+        None => jsbsim(),
     }
 }
 
