@@ -52,6 +52,10 @@ pub fn geopotential(h_geometric: f64) -> f64 {
     EARTH_RADIUS * h_geometric / (EARTH_RADIUS + h_geometric)
 }
 
+/// The geometric altitudes the standard atmosphere here is valid for, m (US 1976,
+/// −5 km to 86 km); the CLI, the trim and the sweep grids accept exactly these.
+pub const VALID_ALTITUDE_M: (f64, f64) = (-5000.0, 86_000.0);
+
 /// The ISA air at a geometric altitude in metres. Valid from −5 km to 86 km;
 /// outside that the top or bottom layer is extrapolated.
 pub fn isa(h_geometric: f64) -> Air {

@@ -79,7 +79,7 @@ pub struct ConditionArgs {
 
 /// The altitudes fq accepts, m: the range of the US Standard Atmosphere 1976 that
 /// [`crate::atmosphere::isa`] models (−5 km to 86 km geometric).
-pub const ALTITUDE_RANGE_M: (f64, f64) = (-5000.0, 86_000.0);
+pub const ALTITUDE_RANGE_M: (f64, f64) = crate::atmosphere::VALID_ALTITUDE_M;
 /// The largest true airspeed fq accepts, m/s (about Mach 10 at sea level; far beyond
 /// the subsonic and supersonic aerodynamic tables of any JSBSim model).
 pub const MAX_TAS_M_S: f64 = 3000.0;

@@ -515,7 +515,7 @@ fn read_shard(p: &Path) -> crate::Result<sweep::RawSweep> {
     } else {
         p.to_path_buf()
     };
-    let text = std::fs::read_to_string(&file).map_err(|e| crate::Error::io(&file, e))?;
+    let text = super::condition::read_input_text(&file, "fq sweep merge")?;
     let raw: sweep::RawSweep = serde_json::from_str(&text).map_err(|e| {
         usage(format!(
             "{}:{}:{}: not an fq sweep shard: {e}",

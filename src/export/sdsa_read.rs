@@ -53,10 +53,22 @@ pub fn is_sdsa(path: &Path) -> bool {
     if path.is_dir() {
         return path.join("aero.cfg").is_file();
     }
-    let Ok(bytes) = std::fs::read(path) else {
+    // only a regular file is looked into, and only its first 8 KiB (never a FIFO or a
+    // device: the JSBSim loader then refuses those with a located error)
+    if !std::fs::metadata(path).is_ok_and(|m| m.is_file()) {
         return false;
-    };
-    let head = String::from_utf8_lossy(&bytes[..bytes.len().min(8192)]);
+    }
+    let mut bytes = Vec::with_capacity(8192);
+    {
+        use std::io::Read;
+        let Ok(f) = std::fs::File::open(path) else {
+            return false;
+        };
+        if f.take(8192).read_to_end(&mut bytes).is_err() {
+            return false;
+        }
+    }
+    let head = String::from_utf8_lossy(&bytes);
     let mut rest: &str = &head;
     // skip the declaration, comments and whitespace
     loop {
@@ -199,6 +211,20 @@ struct Cfg {
 }
 
 fn read_file(path: &Path, why: &str) -> crate::Result<String> {
+    if path.exists() {
+        // a regular file of at most 64 MiB (never a FIFO or a device)
+        let b = crate::model::xml::read_bounded(
+            path,
+            crate::model::xml::DEFAULT_MAX_MODEL_BYTES,
+            "an SDSA set file is at most 64 MiB; is this the right file?",
+        )?;
+        return String::from_utf8(b).map_err(|_| {
+            Loc::new(path, 1, "").err(
+                "not UTF-8 text",
+                "write the file as plain ASCII or UTF-8 text",
+            )
+        });
+    }
     match std::fs::read(path) {
         Ok(b) => String::from_utf8(b).map_err(|_| {
             Loc::new(path, 1, "").err(

@@ -168,9 +168,12 @@ pub fn parse_altitudes(s: &str) -> Result<Axis, String> {
         .iter()
         .map(|v| units::parse_quantity(&format!("{v}{unit}"), Dimension::Length))
         .collect::<Result<Vec<f64>, String>>()?;
-    if let Some(h) = si.iter().find(|h| !(-500.0..=84_000.0).contains(*h)) {
+    let (lo, hi) = crate::atmosphere::VALID_ALTITUDE_M;
+    if let Some(h) = si.iter().find(|h| !(lo..=hi).contains(*h)) {
         return Err(format!(
-            "'{s}': altitude {h} m is outside the standard atmosphere fq models (-500 m to 84 km)"
+            "'{s}': altitude {h} m is outside the standard atmosphere fq models ({} km to {} km)",
+            lo / 1000.0,
+            hi / 1000.0
         ));
     }
     Ok(Axis {

@@ -361,10 +361,13 @@ impl<'a> Problem<'a> {
                 "the airspeed {vt} m/s is not usable"
             )));
         }
-        if spec.altitude < -1000.0 || spec.altitude > 84_000.0 {
+        let (lo, hi) = crate::atmosphere::VALID_ALTITUDE_M;
+        if !(lo..=hi).contains(&spec.altitude) {
             return Err(crate::Error::Usage(format!(
-                "altitude {} m is outside the atmosphere model (−1 km to 84 km)",
-                spec.altitude
+                "altitude {} m is outside the atmosphere model ({} km to {} km)",
+                spec.altitude,
+                lo / 1000.0,
+                hi / 1000.0
             )));
         }
         for &e in &spec.engines_out {

@@ -199,7 +199,18 @@ struct RawCorrelation {
 impl UncertaintySpec {
     /// Read and check a file.
     pub fn load(path: &Path) -> crate::Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| crate::Error::io(path, e))?;
+        let bytes = crate::model::xml::read_bounded(
+            path,
+            crate::model::xml::DEFAULT_MAX_MODEL_BYTES,
+            "an uncertainty file is at most 64 MiB; is this the right file?",
+        )?;
+        let text = String::from_utf8(bytes).map_err(|e| {
+            crate::Error::Usage(format!(
+                "{}: not UTF-8 text (byte {})",
+                path.display(),
+                e.utf8_error().valid_up_to()
+            ))
+        })?;
         Self::from_toml_str(&text, &path.display().to_string())
     }
 
