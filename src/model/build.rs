@@ -823,8 +823,8 @@ fn build_root(mut root: Node, path: &Path, budget: &mut Budget) -> Result<Aircra
         aero_rp: aero_rp_in.map(|v| v * IN),
     };
     let mut compiled = Compiled {
-        reg: b.reg,
-        tables: b.tables,
+        reg: std::sync::Arc::new(b.reg),
+        tables: std::sync::Arc::new(b.tables),
         ops,
         max_depth,
         fresh: initial.clone(),

@@ -202,9 +202,9 @@ pub fn builtin_input(name: &str) -> Option<In> {
 #[derive(Debug, Clone)]
 pub struct Compiled {
     /// Property names.
-    pub reg: Registry,
-    /// Tables used by the programs.
-    pub tables: Vec<Table>,
+    pub reg: std::sync::Arc<Registry>,
+    /// Tables used by the programs (shared between clones: they never change).
+    pub tables: std::sync::Arc<Vec<Table>>,
     /// Programs: before the engines, after the engines, the part that
     /// depends on `aero/cl-squared`, and the statements that do not affect
     /// forces or moments (run only with `Workspace::diagnostics`).
