@@ -173,3 +173,31 @@ fn assess_json_and_out_dir() {
         "temporary files left: {files:?}"
     );
 }
+
+/// A ground-start initial-condition file (speed 0, as most of JSBSim's shipped reset00.xml
+/// files are) is named as such, with a command that gives a flight condition; exit 2.
+#[test]
+fn a_ground_start_ic_file_says_so_and_what_to_give() {
+    let d = tempfile::tempdir().unwrap();
+    let ic = d.path().join("reset00.xml");
+    std::fs::write(
+        &ic,
+        r#"<?xml version="1.0"?>
+<initialize name="reset00">
+  <ubody unit="FT/SEC"> 0.0 </ubody>
+  <altitude unit="FT"> 0.0 </altitude>
+</initialize>
+"#,
+    )
+    .unwrap();
+    let o = fq(&["assess", "data/boxwing.xml", "--ic", ic.to_str().unwrap()]);
+    assert_eq!(code(&o), 2);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("ground start")
+            && e.contains("reset00.xml")
+            && e.contains("--alt")
+            && e.contains("--speed"),
+        "{e}"
+    );
+}

@@ -465,6 +465,18 @@ pub fn trim_spec(args: &ConditionArgs, ac: &Aircraft) -> crate::Result<(TrimSpec
         (None, Some(ic)) => format!("the speed of {}", ic.path.display()),
         (None, None) => "the speed".into(),
     };
+    if let (None, Some(ic)) = (&args.speed, &ic)
+        && vt.is_finite()
+        && vt < 1.0
+    {
+        // JSBSim's shipped reset00.xml files are mostly ground starts (speed 0 on the runway)
+        return Err(usage(format!(
+            "{} is a ground start (airspeed {vt} m/s at {:.0} m): fq trims in flight; give a flight condition, e.g. fq assess {} --alt 10000ft --speed 250kt",
+            ic.path.display(),
+            ic.altitude,
+            args.model.display()
+        )));
+    }
     if !(vt.is_finite() && vt > 0.0 && vt <= MAX_TAS_M_S) {
         return Err(usage(format!(
             "{speed_from}: a true airspeed of {vt} m/s at {altitude} m is out of range; fq accepts up to {MAX_TAS_M_S} m/s"
