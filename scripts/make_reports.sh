@@ -34,7 +34,8 @@ sweep boxwing-envelope data/boxwing.xml --alt 0:14000:1000m --speed 100:240:5m/s
 mv reports/boxwing-uncertainty.txt reports/boxwing-uncertainty/summary.txt
 echo reports/boxwing-uncertainty
 if [ -x .venv/bin/python ]; then
-    R="$(.venv/bin/python -c 'import jsbsim; print(jsbsim.get_default_root_dir())')"
+    # relative to the repository, so that the reports name no path of this machine
+    R="$(.venv/bin/python -c 'import jsbsim, os; print(os.path.relpath(jsbsim.get_default_root_dir()))')"
     run 737-cruise "$R/aircraft/737/737.xml" --alt 30000ft --speed 0.78M --class III --phase cruise
     run A320-cruise "$R/aircraft/A320/A320.xml" --alt 35000ft --speed 0.78M --class III --phase cruise
     sweep 737-envelope "$R/aircraft/737/737.xml" --alt 0:41000:2000ft --speed 0.3:0.82:0.02M --class III --phase cruise
