@@ -9,9 +9,10 @@ cargo build --release --quiet
 FQ=target/release/fq
 run() { # name model args...
     local name="$1" model="$2"; shift 2
-    mkdir -p "reports/$name"
-    # exit 1 (some requirement worse than Level 1) is a result, not an error
-    "$FQ" assess "$model" "$@" --out "reports/$name" --color never > "reports/$name/report.txt" || [ $? -eq 1 ]
+    # exit 1 (some requirement worse than Level 1) is a result, not an error; the directory
+    # is replaced whole, so the text report is moved in afterwards
+    "$FQ" assess "$model" "$@" --out "reports/$name" --color never > "reports/$name.txt" || [ $? -eq 1 ]
+    mv "reports/$name.txt" "reports/$name/report.txt"
     echo "reports/$name"
 }
 run boxwing-cruise data/boxwing.xml
@@ -20,7 +21,9 @@ sweep() { # name model args...
     local name="$1" model="$2"; shift 2
     # exit 1 (some point worse than Level 1) is a result, not an error
     "$FQ" sweep "$model" "$@" --out "reports/$name" > "reports/$name.txt" || [ $? -eq 1 ]
-    mv "reports/$name.txt" "reports/$name/summary.txt"
+    # the wall time varies from run to run: kept out of the committed summary
+    sed -E 's/ in [0-9.]+ s$//' "reports/$name.txt" > "reports/$name/summary.txt"
+    rm "reports/$name.txt"
     echo "reports/$name"
 }
 # seed 004 section 4.2.2, FIG. 12-14: 0..14 000 m x 100..240 m/s, cruise configuration
