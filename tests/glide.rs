@@ -90,3 +90,38 @@ fn the_shipped_gliders_trim_in_a_steady_glide() {
         );
     }
 }
+
+/// `--glide`: every engine off, the same glide as `--engine-out` for each engine.
+#[test]
+fn the_glide_option_turns_every_engine_off() {
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "trim",
+            "data/boxwing.xml",
+            "--alt",
+            "5000m",
+            "--speed",
+            "150m/s",
+            "--json",
+        ];
+        args.extend_from_slice(extra);
+        let o = Command::new(env!("CARGO_BIN_EXE_fq"))
+            .args(&args)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .unwrap();
+        (
+            o.status.code(),
+            serde_json::from_slice::<serde_json::Value>(&o.stdout).ok(),
+        )
+    };
+    let (c1, a) = run(&["--glide"]);
+    let (c2, b) = run(&["--engine-out", "1", "--engine-out", "2"]);
+    assert_eq!((c1, c2), (Some(0), Some(0)));
+    let (a, b) = (a.unwrap(), b.unwrap());
+    assert!(a["glide"]["gamma_rad"].as_f64().unwrap() < 0.0);
+    assert_eq!(a["glide"], b["glide"]);
+    // --glide with an imposed flight-path angle is a usage error
+    let (c3, _) = run(&["--glide", "--gamma", "-3deg"]);
+    assert_eq!(c3, Some(2));
+}

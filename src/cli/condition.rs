@@ -39,6 +39,10 @@ pub struct ConditionArgs {
     /// Engine number (1-based) that is off; repeat for several.
     #[arg(long = "engine-out", value_name = "N")]
     pub engine_out: Vec<usize>,
+    /// A steady glide: every engine off, the flight-path angle solved (glide angle, sink
+    /// rate and L/D reported). Models without engines always glide.
+    #[arg(long, conflicts_with_all = ["gamma", "climb_rate", "engine_out"])]
+    pub glide: bool,
     /// Straight flight holding this bank angle (sideslip solved): for engine-out balance.
     #[arg(long, allow_hyphen_values = true, conflicts_with = "hold_sideslip")]
     pub hold_bank: Option<String>,
@@ -567,6 +571,10 @@ pub fn trim_spec(args: &ConditionArgs, ac: &Aircraft) -> crate::Result<(TrimSpec
             )));
         }
         spec.engines_out.push(e - 1);
+    }
+    if args.glide {
+        spec.engines_out = (0..ac.n_engines()).collect();
+        spec.gamma = 0.0;
     }
     if let Some(f) = args.flaps {
         if !(0.0..=1.0).contains(&f) {
