@@ -157,7 +157,11 @@ pub fn run(a: &AssessArgs) -> crate::Result<i32> {
         out!("{}", crate::report::text(&report, color));
     }
     let worst = result.assessment.overall_level.unwrap_or(4);
-    Ok(if worst <= a.require { 0 } else { 1 })
+    Ok(if worst <= a.require {
+        super::EXIT_OK
+    } else {
+        super::EXIT_WORSE
+    })
 }
 
 /// Whether a reference file's `condition` (`h_m`, `mach`, anywhere in its top two levels)
@@ -218,5 +222,9 @@ fn run_uncertainty(
         out!("{}", output::text(&study, &s));
     }
     let worst = study.nominal.assessment.overall_level.unwrap_or(4);
-    Ok(if worst <= a.require { 0 } else { 1 })
+    Ok(if worst <= a.require {
+        super::EXIT_OK
+    } else {
+        super::EXIT_WORSE
+    })
 }

@@ -24,7 +24,7 @@ pub fn run(
 ) -> crate::Result<i32> {
     let ac = crate::export::sdsa_read::load_model_file(model, format, max_model_bytes)?;
     out!("{}", summary(&ac));
-    Ok(0)
+    Ok(super::EXIT_OK)
 }
 
 /// The summary text (geometry, mass, controls, engines, aero terms, notes).

@@ -225,5 +225,5 @@ fn run_sdsa(a: &ExportSdsaArgs) -> crate::Result<i32> {
     quiet.warnings.clear();
     out!("{}", sdsa::report_text(&set, &quiet));
     outln!("wrote {} ({} files)", out.display(), files.len());
-    Ok(0)
+    Ok(super::EXIT_OK)
 }

@@ -175,5 +175,5 @@ pub fn run(args: &ForcesArgs) -> crate::Result<i32> {
             outln!("{n:<12} {:>14.2} {:>14.2} {:>14.2}", v[0], v[1], v[2]);
         }
     }
-    Ok(0)
+    Ok(super::EXIT_OK)
 }

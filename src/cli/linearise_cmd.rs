@@ -103,7 +103,7 @@ pub fn run(a: &LineariseArgs) -> crate::Result<i32> {
             "forms": lin,
         });
         outln!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
-        return Ok(0);
+        return Ok(super::EXIT_OK);
     }
     if a.csv {
         let hdr: Vec<String> = ss
@@ -120,7 +120,7 @@ pub fn run(a: &LineariseArgs) -> crate::Result<i32> {
                 .collect();
             outln!("d{}/dt,{}", ss.states[i].name, vals.join(","));
         }
-        return Ok(0);
+        return Ok(super::EXIT_OK);
     }
     if a.mat {
         outln!(
@@ -147,7 +147,7 @@ pub fn run(a: &LineariseArgs) -> crate::Result<i32> {
             mat_text("C", &ss.c),
             mat_text("D", &ss.d)
         );
-        return Ok(0);
+        return Ok(super::EXIT_OK);
     }
     outln!(
         "{} — {} about the trim at {:.1} m, V {:.3} m/s (Mach {:.4})",
@@ -203,5 +203,5 @@ pub fn run(a: &LineariseArgs) -> crate::Result<i32> {
             m.confidence
         );
     }
-    Ok(0)
+    Ok(super::EXIT_OK)
 }

@@ -49,6 +49,13 @@ fn report_error(msg: &str) {
     }
 }
 
+/// Exit code: success (for `assess` and `sweep`: every requirement at the required Level).
+pub const EXIT_OK: i32 = 0;
+/// Exit code: assessed, but some requirement is worse than the required Level.
+pub const EXIT_WORSE: i32 = 1;
+/// Exit code: an error (bad input, a trim that does not converge, a numerical failure).
+pub const EXIT_ERROR: i32 = 2;
+
 pub mod assess_cmd;
 pub mod check;
 pub mod condition;
@@ -117,12 +124,12 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
     let cli = match Cli::try_parse_from(&args) {
         Ok(c) => c,
         Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
+            let code = if e.use_stderr() { EXIT_ERROR } else { EXIT_OK };
             let stream = if e.use_stderr() { "stderr" } else { "stdout" };
             let printed = e.print().and_then(|()| std::io::stdout().flush());
             if let Err(w) = printed {
                 report_error(&format!("error: {stream}: {w}"));
-                return 2;
+                return EXIT_ERROR;
             }
             return code;
         }
@@ -137,7 +144,7 @@ pub fn main_with_args(args: impl IntoIterator<Item = OsString>) -> i32 {
         Ok(code) => code,
         Err(e) => {
             report_error(&format!("error: {e}"));
-            2
+            EXIT_ERROR
         }
     }
 }

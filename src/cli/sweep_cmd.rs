@@ -225,7 +225,11 @@ pub fn run(a: &SweepArgs, raw_args: &[OsString]) -> crate::Result<i32> {
     };
     match parsed {
         Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
+            let code = if e.use_stderr() {
+                super::EXIT_ERROR
+            } else {
+                super::EXIT_OK
+            };
             let _ = e.print();
             Ok(code)
         }
@@ -438,7 +442,7 @@ fn run_sweep(r: &SweepRunArgs, raw_args: &[OsString]) -> crate::Result<i32> {
         started.elapsed().as_secs_f64()
     );
     if shard.is_some() {
-        return Ok(0);
+        return Ok(super::EXIT_OK);
     }
     exit_code(any_trimmed, worst, r.require)
 }
@@ -449,7 +453,11 @@ fn exit_code(any_trimmed: bool, worst: Option<u8>, require: u8) -> crate::Result
             "no point of the grid trims: see points.csv and index.html in the output for the reasons",
         ));
     }
-    Ok(if worst.unwrap_or(4) <= require { 0 } else { 1 })
+    Ok(if worst.unwrap_or(4) <= require {
+        super::EXIT_OK
+    } else {
+        super::EXIT_WORSE
+    })
 }
 
 fn summary_line(s: &sweep::Sweep) -> String {

@@ -66,13 +66,13 @@ pub fn run(a: &TrimArgs) -> crate::Result<i32> {
         }
     }
     if t.converged() {
-        Ok(0)
+        Ok(super::EXIT_OK)
     } else {
         errln!(
             "error: cannot trim: {}",
             t.diagnostics().lines().next().unwrap_or("")
         );
-        Ok(2)
+        Ok(super::EXIT_ERROR)
     }
 }
 
@@ -202,9 +202,9 @@ fn table(a: &TrimArgs) -> crate::Result<i32> {
         }
     }
     Ok(if columns.iter().all(|(_, t)| t.converged()) {
-        0
+        super::EXIT_OK
     } else {
-        2
+        super::EXIT_ERROR
     })
 }
 
