@@ -39,3 +39,14 @@ for c in "${cases[@]}"; do
         done
     done
 done
+
+times=()
+for _ in 1 2 3; do
+    t0=$(date +%s.%N)
+    "$FQ" assess data/boxwing.xml --uncertainty data/boxwing/uncertainty.toml --samples 10000 \
+        > /dev/null || [ $? -eq 1 ]
+    t1=$(date +%s.%N)
+    times+=("$(python3 -c "print($t1-$t0)")")
+done
+printf '\nuncertainty, box wing, 10 000 samples: %.2f s (median of 3)\n' \
+    "$(printf '%s\n' "${times[@]}" | sort -g | sed -n 2p)"

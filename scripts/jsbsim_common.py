@@ -3,7 +3,8 @@
 Not a script: imported by scripts/jsbsim_*_fixtures.py and scripts/bench_vs_jsbsim.py.
 
 Everything here is plain JSBSim 1.3.3 Python API (``jsbsim`` on PyPI), see
-/work/shared/reference/jsbsim-notes.md for the behaviour relied on.
+the project's reference note "JSBSim notes" (FGTrim, FGLinearization, their pitfalls)
+for the behaviour relied on.
 """
 
 from __future__ import annotations

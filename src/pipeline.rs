@@ -110,6 +110,44 @@ pub fn classify(ac: &Aircraft, req: &ClassRequest) -> (AircraftClass, Category, 
     (class, category, cl)
 }
 
+/// A trim linearised, its modes named and graded (no static checks).
+#[derive(Debug, Clone)]
+pub struct Graded {
+    /// The linear models.
+    pub linearisation: Linearisation,
+    /// The modes.
+    pub modes: ModeSet,
+    /// The values the criteria read.
+    pub mode_values: ModeValues,
+    /// Class and category.
+    pub classification: Classification,
+    /// The graded requirements.
+    pub assessment: criteria::Assessment,
+}
+
+/// Linearise a trim, name its modes and grade them: the part of [`analyse_trim`] that
+/// uncertainty samples need (they skip the static checks).
+pub fn grade_trim(
+    ctx: &Context,
+    trim: &TrimPoint,
+    criteria_set: &CriteriaSet,
+    req: &ClassRequest,
+) -> crate::Result<Graded> {
+    let linearisation = linearise::linearise(ctx, trim, &linearise::Options::default())?;
+    let m = &ctx.aircraft.metrics;
+    let modes = modes::analyse(&linearisation, trim, m.wingspan, m.chord)?;
+    let mode_values = mode_values(&modes);
+    let (class, category, classification) = classify(ctx.aircraft, req);
+    let assessment = criteria::assess_phase(criteria_set, class, category, req.phase, &mode_values);
+    Ok(Graded {
+        linearisation,
+        modes,
+        mode_values,
+        classification,
+        assessment,
+    })
+}
+
 /// Linearise, analyse and grade a converged trim.
 pub fn analyse_trim(
     ctx: &Context,
@@ -118,13 +156,15 @@ pub fn analyse_trim(
     req: &ClassRequest,
 ) -> crate::Result<PointResult> {
     let trim = trim.require_converged()?;
-    let lin = linearise::linearise(ctx, &trim, &linearise::Options::default())?;
-    let m = &ctx.aircraft.metrics;
-    let modes = modes::analyse(&lin, &trim, m.wingspan, m.chord)?;
-    let values = mode_values(&modes);
+    let g = grade_trim(ctx, &trim, criteria_set, req)?;
     let statics = stability::static_stability(ctx, &trim);
-    let (class, category, classification) = classify(ctx.aircraft, req);
-    let assessment = criteria::assess_phase(criteria_set, class, category, req.phase, &values);
+    let Graded {
+        linearisation: lin,
+        modes,
+        mode_values: values,
+        classification,
+        assessment,
+    } = g;
     Ok(PointResult {
         trim,
         linearisation: lin,

@@ -2,7 +2,7 @@
 //! outside each bound gives the Level the specification gives.
 //!
 //! The numbers are typed here from the specification (via the research digest
-//! /work/shared/reference/mil-f-8785c.md, which cites paragraph, table/figure and
+//! "MIL-F-8785C requirements" (a reference note beside the seeds), which cites paragraph, table/figure and
 //! page of the EverySpec scan), not read from `criteria/mil-f-8785c.toml`, so a
 //! transcription error in the data file makes these tests fail.
 use fq::criteria::{

@@ -10,9 +10,9 @@ use fq::trim::{TrimSpec, trim};
 use fq::units::SpeedSpec;
 use std::process::Command;
 
-/// The trim's scaled residuals are below 1e-10; tan γ + D/L follows them to about 1e-10
-/// (a residual acceleration of 1e-10 g along the path): 1e-8 leaves room.
-const GLIDE_EQUILIBRIUM: f64 = 1e-8;
+/// The trim's scaled residuals are below 1e-10 and tan γ + D/L follows them: the worst
+/// achieved is 1.7e-12 (SGS; the box wing 8e-17), so 1e-11 fails a regression of 6×.
+const GLIDE_EQUILIBRIUM: f64 = 1e-11;
 
 fn glide_of(ac: &Aircraft, mut spec: TrimSpec) -> fq::trim::TrimPoint {
     spec.engines_out = (0..ac.n_engines()).collect();

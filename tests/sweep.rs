@@ -55,10 +55,11 @@ fn json(path: &Path) -> serde_json::Value {
 const ALT: &str = "12480:13280:200m";
 const SPEED: &str = "0.70:0.80:0.02M";
 
-/// Trim tolerance: fq's trims converge to scaled residuals below 1e-10, and a warm and a
-/// cold start land within about 1e-9 relative of each other in the roots; 1e-7 leaves
-/// room without hiding a different equilibrium (a wrong trim moves roots by > 1e-3).
-const SAME_TRIM_REL: f64 = 1e-7;
+/// Trim tolerance: fq's trims converge to scaled residuals below 1e-10, and the warm and
+/// the cold start land 3.9e-10 of ωn apart in the roots (2.8e-11 rad in α); 2e-9 and
+/// 1e-10 rad fail a regression of five times that.
+const SAME_TRIM_REL: f64 = 2e-9;
+const SAME_TRIM_ALPHA_RAD: f64 = 1e-10;
 
 #[test]
 fn the_cruise_point_equals_fq_assess() {
@@ -138,7 +139,7 @@ fn the_cruise_point_equals_fq_assess() {
         .expect("assess alpha");
     let alpha_s = pt["trim"]["alpha_rad"].as_f64().unwrap();
     assert!(
-        (alpha_a - alpha_s).abs() < 1e-9,
+        (alpha_a - alpha_s).abs() < SAME_TRIM_ALPHA_RAD,
         "alpha {alpha_a} vs {alpha_s}"
     );
     // the same Levels, requirement by requirement

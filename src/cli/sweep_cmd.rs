@@ -493,12 +493,7 @@ fn summary_line(s: &sweep::Sweep) -> String {
 }
 
 fn loadings_index(command: &str, links: &[(String, String)]) -> String {
-    let esc = |s: &str| {
-        s.replace('&', "&amp;")
-            .replace('<', "&lt;")
-            .replace('>', "&gt;")
-            .replace('"', "&quot;")
-    };
+    let esc = crate::sweep::html::esc;
     let mut s = String::from(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>fq sweep: loadings</title></head><body>\n<h1>fq sweep: one map set per loading</h1>\n<ul>\n",
     );

@@ -1011,6 +1011,37 @@ impl CriteriaSet {
         out
     }
 
+    /// The finite Level bounds that the requirements applying to a Class, Category and
+    /// Flight Phase put on one quantity of one mode, each value once, in file order:
+    /// (value, Level, `"min"` or `"max"`, paragraph). For drawing boundaries on plots.
+    pub fn level_bounds(
+        &self,
+        class: AircraftClass,
+        category: Category,
+        phase: Option<FlightPhase>,
+        mode: &str,
+        quantity: &str,
+    ) -> Vec<(f64, u8, &'static str, String)> {
+        let mut out: Vec<(f64, u8, &'static str, String)> = Vec::new();
+        for r in self.applicable(class, category, phase) {
+            if r.mode != mode || r.quantity != quantity {
+                continue;
+            }
+            for b in &r.levels {
+                for (v, w) in [(b.min, "min"), (b.max, "max")] {
+                    if let Some(v) = v.filter(|v| v.is_finite())
+                        && !out
+                            .iter()
+                            .any(|x| (x.0 - v).abs() <= 1e-12 * v.abs().max(1.0))
+                    {
+                        out.push((v, b.level, w, r.paragraph.clone()));
+                    }
+                }
+            }
+        }
+        out
+    }
+
     /// The Cooper-Harper range of a Level, if the file gives one.
     pub fn cooper_harper_for(&self, level: u8) -> Option<&CooperHarperRange> {
         self.cooper_harper.iter().find(|c| c.level == level)

@@ -170,7 +170,8 @@ fn inline_svg(svg: &str) -> Option<&str> {
 
 /// Escape text for HTML content and attributes (control characters other than
 /// tab and newline become spaces: they are not allowed in HTML or XML).
-fn esc(s: &str) -> String {
+/// Escape text for HTML (`&`, `<`, `>`, `"`, `'`).
+pub fn esc(s: &str) -> String {
     let mut o = String::with_capacity(s.len());
     for ch in s.chars() {
         match ch {

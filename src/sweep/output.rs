@@ -366,29 +366,14 @@ fn boundaries(criteria: &CriteriaSet, s: &Sweep, mode: &str, quantity: &str) -> 
     let Ok((class, category, phase)) = super::class_selection(&s.meta.classification) else {
         return Vec::new();
     };
-    let mut out: Vec<Boundary> = Vec::new();
-    for r in criteria.applicable(class, category, phase) {
-        if r.mode != mode || r.quantity != quantity {
-            continue;
-        }
-        for b in &r.levels {
-            for (v, w) in [(b.min, "min"), (b.max, "max")] {
-                if let Some(v) = v.filter(|v| v.is_finite()) {
-                    if out
-                        .iter()
-                        .any(|x| (x.value - v).abs() <= 1e-12 * v.abs().max(1.0))
-                    {
-                        continue;
-                    }
-                    out.push(Boundary {
-                        value: v,
-                        label: format!("Level {} {w} {v} ({})", b.level, r.paragraph),
-                    });
-                }
-            }
-        }
-    }
-    out
+    criteria
+        .level_bounds(class, category, phase, mode, quantity)
+        .into_iter()
+        .map(|(value, level, w, paragraph)| Boundary {
+            value,
+            label: format!("Level {level} {w} {value} ({paragraph})"),
+        })
+        .collect()
 }
 
 /// One map: file name, title, caption and the SVG.

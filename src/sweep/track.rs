@@ -144,12 +144,17 @@ pub fn track(n_rows: usize, n_cols: usize, points: &mut [Option<Vec<Mode>>]) -> 
             if c + 1 < n_cols {
                 next.push(k + 1);
             }
-            for q in next {
-                if visited[q] || points[q].is_none() {
-                    continue;
-                }
+            let fresh: Vec<usize> = next
+                .into_iter()
+                .filter(|&q| !visited[q] && points[q].is_some())
+                .collect();
+            if fresh.is_empty() {
+                continue;
+            }
+            // one copy of the parent's modes for all its new neighbours
+            let parent = points[k].clone().unwrap_or_default();
+            for q in fresh {
                 visited[q] = true;
-                let parent = points[k].clone().unwrap_or_default();
                 if let Some(modes) = points[q].as_mut() {
                     summary.renamed += carry(&parent, modes);
                 }

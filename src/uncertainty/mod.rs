@@ -268,15 +268,7 @@ fn run_sample(
         return s;
     }
     // linearise, modes and criteria (the static checks are not needed here)
-    let analysed = (|| -> crate::Result<(crate::modes::ModeSet, crate::criteria::Assessment)> {
-        let lin = crate::linearise::linearise(&ctx, &t, &Default::default())?;
-        let m = &ctx.aircraft.metrics;
-        let ms = crate::modes::analyse(&lin, &t, m.wingspan, m.chord)?;
-        let values = pipeline::mode_values(&ms);
-        let (class, category, _) = pipeline::classify(ctx.aircraft, req);
-        let a = crate::criteria::assess_phase(criteria, class, category, req.phase, &values);
-        Ok((ms, a))
-    })();
+    let analysed = pipeline::grade_trim(&ctx, &t, criteria, req).map(|g| (g.modes, g.assessment));
     match analysed {
         Ok((ms, a)) => {
             s.status = "converged".into();

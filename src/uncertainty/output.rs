@@ -310,24 +310,15 @@ fn de<E: std::fmt::Display>(e: E) -> String {
 
 /// Level boundaries of a quantity from the criteria that apply at the nominal point.
 fn bounds(study: &Study, criteria: &CriteriaSet, mode: &str, quantity: &str) -> Vec<(f64, String)> {
-    let mut out: Vec<(f64, String)> = Vec::new();
-    for e in &study.nominal.assessment.entries {
-        if e.mode != mode || e.quantity != quantity {
-            continue;
-        }
-        if let Some(r) = criteria.requirements.iter().find(|r| r.id == e.id) {
-            for b in &r.levels {
-                for (v, w) in [(b.min, "min"), (b.max, "max")] {
-                    if let Some(v) = v.filter(|v| v.is_finite())
-                        && !out.iter().any(|(x, _)| (x - v).abs() < 1e-12)
-                    {
-                        out.push((v, format!("L{} {w}", b.level)));
-                    }
-                }
-            }
-        }
-    }
-    out
+    let Ok((class, category, phase)) = crate::sweep::class_selection(&study.nominal.classification)
+    else {
+        return Vec::new();
+    };
+    criteria
+        .level_bounds(class, category, phase, mode, quantity)
+        .into_iter()
+        .map(|(v, level, w, _)| (v, format!("L{level} {w}")))
+        .collect()
 }
 
 /// A histogram of one quantity over the graded samples, with its Level boundaries.
