@@ -1,10 +1,14 @@
 //! A bounded Levenberg–Marquardt solver for the trim equations.
 //!
 //! Residuals are scaled to be dimensionless ([`Problem::scales`]); unknowns are
-//! scaled by their range. Steps are projected onto the bounds. The Jacobian is
-//! exact ([`Problem::jacobian_exact`], dual numbers) unless the context asks for finite
-//! differences or the model gives no exact derivatives; then it is taken by central
-//! differences (`fd::central`). Several starting points are tried when the
+//! scaled by their range. Each step holds on its bound every unknown that the descent
+//! direction would push out of the box (an active set) and solves for the others; the
+//! step is projected onto the bounds. The Jacobian is exact
+//! ([`Problem::jacobian_exact_kinked`], dual numbers), with the columns through a kink at
+//! the point by central differences (`fd::central`), unless the context asks for
+//! differences or the model gives no exact derivatives (then every column by
+//! differences). A run whose exact steps stop lowering the cost goes on with differences
+//! for every column before it gives up. Several starting points are tried when the
 //! first does not converge (cold start only).
 
 use super::{Problem, RESIDUALS, Residual, TrimPoint, TrimStatus, TrimVariable};
@@ -47,25 +51,33 @@ fn scaled_residuals(
     v.iter().all(|x| x.is_finite()).then_some(v)
 }
 
+/// The scaled Jacobian at `z`: the exact one ([`Problem::jacobian_exact_kinked`]), with
+/// the columns through a kink at `z` by central differences, unless `fd` is set, the
+/// context asks for differences or the model gives no exact derivatives (then every
+/// column by central differences).
 fn jacobian(
     p: &Problem,
     ws: &mut crate::model::Workspace,
     z: &[f64],
     eqs: &[usize],
     sc: &[f64; 9],
+    fd: bool,
 ) -> Option<DMatrix<f64>> {
     let n = z.len();
-    if p.ctx.jacobian == crate::eom::JacobianMethod::Exact
-        && let Some(cols) = p.jacobian_exact(ws, z)
+    let mut j = DMatrix::zeros(eqs.len(), n);
+    let mut by_fd = vec![true; n];
+    if !fd
+        && p.ctx.jacobian == crate::eom::JacobianMethod::Exact
+        && let Some((cols, kinked)) = p.jacobian_exact_kinked(ws, z)
     {
-        let j = DMatrix::from_fn(eqs.len(), n, |r, k| cols[k][eqs[r]] * sc[eqs[r]]);
-        if j.iter().all(|v| v.is_finite()) {
-            return Some(j);
+        let exact = DMatrix::from_fn(eqs.len(), n, |r, k| cols[k][eqs[r]] * sc[eqs[r]]);
+        if exact.iter().all(|v| v.is_finite()) {
+            j = exact;
+            by_fd = kinked;
         }
     }
-    let mut j = DMatrix::zeros(eqs.len(), n);
     let mut zp = z.to_vec();
-    for k in 0..n {
+    for k in (0..n).filter(|&k| by_fd[k]) {
         let (lo, hi) = p.bounds[k];
         let h = 1e-6 * (hi - lo).max(1e-3);
         zp[k] = z[k] + h;
@@ -87,7 +99,20 @@ fn project(p: &Problem, z: &mut [f64]) {
     }
 }
 
-fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Options) -> Run {
+/// Consecutive steps that lower the cost by less than [`STALL_REL`] (relative) after which
+/// a run stops (or, with the exact Jacobian, switches to differences first). With at most
+/// [`Options::max_iterations`] steps such a rate cannot reach the tolerance unless it
+/// speeds up, which the Levenberg–Marquardt damping does within a step or two.
+const STALL_STEPS: usize = 2;
+/// See [`STALL_STEPS`].
+const STALL_REL: f64 = 1e-6;
+
+fn run(
+    p: &Problem,
+    ws: &mut crate::model::Workspace,
+    z0: Vec<f64>,
+    opt: &Options,
+) -> Run {
     let eqs = p.equations();
     let sc = p.scales();
     let mut z = z0;
@@ -104,16 +129,19 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
     let mut lambda = 1e-3;
     let n = z.len();
     let mut stall = 0;
-    for it in 1..=opt.max_iterations {
+    // central differences for every column once the exact Jacobian stops making progress:
+    // at a kink the exact columns are the mean of the one-sided slopes, which can point
+    // the iteration into a control limit that the differences' wider stencil does not
+    // (the Boeing314 at 6000 ft, 110 KCAS: throttle saturated with exact derivatives alone)
+    let mut fd = p.ctx.jacobian != crate::eom::JacobianMethod::Exact;
+    let mut it = 0;
+    let mut finished = false;
+    while it < opt.max_iterations {
         if r.amax() < opt.tolerance {
-            return Run {
-                z,
-                iterations: it - 1,
-                status: TrimStatus::Converged,
-                cost,
-            };
+            break;
         }
-        let Some(j) = jacobian(p, ws, &z, &eqs, &sc) else {
+        it += 1;
+        let Some(j) = jacobian(p, ws, &z, &eqs, &sc, fd) else {
             return Run {
                 z,
                 iterations: it,
@@ -121,58 +149,78 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
                 cost,
             };
         };
-        let jt = j.transpose();
-        let jtj = &jt * &j;
-        let g = &jt * &r;
+        // the active set: an unknown on a bound whose descent direction leaves the box is
+        // held on it for this step (else the projected step of the others is computed as
+        // if it moved, and the iteration creeps along the bound)
+        let g = j.transpose() * &r;
+        let free: Vec<usize> = (0..n)
+            .filter(|&k| {
+                let (lo, hi) = p.bounds[k];
+                let tol = 1e-12 * (hi - lo);
+                !((z[k] <= lo + tol && g[k] > 0.0) || (z[k] >= hi - tol && g[k] < 0.0))
+            })
+            .collect();
+        let jf = j.select_columns(&free);
+        let jtf = jf.transpose();
+        let gf = &jtf * &r;
+        // first-order stationary on the box: no step of the free unknowns lowers the cost
+        // to first order (a constrained minimum with the residuals not met)
+        let stationary = free.is_empty() || gf.amax() <= 1e-13 * jf.amax() * r.norm();
         let mut improved = false;
-        for _ in 0..12 {
-            let mut a = jtj.clone();
-            for k in 0..n {
-                a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);
-            }
-            let Some(step) = a.lu().solve(&(-&g)) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let mut zn: Vec<f64> = z.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
-            project(p, &mut zn);
-            if let Some(rn) = scaled_residuals(p, ws, &zn, &eqs, &sc) {
-                let cn = rn.norm_squared();
-                if cn < cost {
-                    let rel = (cost - cn) / cost.max(1e-300);
-                    z = zn;
-                    r = rn;
-                    cost = cn;
-                    lambda = (lambda / 10.0).max(1e-12);
-                    improved = true;
-                    stall = if rel < 1e-6 { stall + 1 } else { 0 };
-                    break;
+        if !stationary {
+            let jtj = &jtf * &jf;
+            let nf = free.len();
+            for _ in 0..12 {
+                let mut a = jtj.clone();
+                for k in 0..nf {
+                    a[(k, k)] += lambda * jtj[(k, k)].max(1e-12);
                 }
+                let Some(step) = a.lu().solve(&(-&gf)) else {
+                    lambda *= 10.0;
+                    continue;
+                };
+                let mut zn = z.clone();
+                for (s, &k) in step.iter().zip(&free) {
+                    zn[k] += s;
+                }
+                project(p, &mut zn);
+                if let Some(rn) = scaled_residuals(p, ws, &zn, &eqs, &sc) {
+                    let cn = rn.norm_squared();
+                    if cn < cost {
+                        let rel = (cost - cn) / cost.max(1e-300);
+                        z = zn;
+                        r = rn;
+                        cost = cn;
+                        lambda = (lambda / 10.0).max(1e-12);
+                        improved = true;
+                        stall = if rel < STALL_REL { stall + 1 } else { 0 };
+                        break;
+                    }
+                }
+                lambda *= 10.0;
             }
-            lambda *= 10.0;
         }
-        if !improved || stall > 5 {
-            let status = if r.amax() < opt.tolerance {
-                TrimStatus::Converged
-            } else {
-                saturation(p, &z).unwrap_or(TrimStatus::NoEquilibrium)
-            };
-            return Run {
-                z,
-                iterations: it,
-                status,
-                cost,
-            };
+        if !improved || stall >= STALL_STEPS {
+            if !fd {
+                fd = true;
+                stall = 0;
+                lambda = 1e-3;
+                continue;
+            }
+            finished = true;
+            break;
         }
     }
     let status = if r.amax() < opt.tolerance {
         TrimStatus::Converged
+    } else if finished {
+        saturation(p, &z).unwrap_or(TrimStatus::NoEquilibrium)
     } else {
         saturation(p, &z).unwrap_or(TrimStatus::IterationLimit)
     };
     Run {
         z,
-        iterations: opt.max_iterations,
+        iterations: it,
         status,
         cost,
     }
@@ -277,7 +325,7 @@ fn finish(
             }
         })
         .collect();
-    let cond = jacobian(p, ws, &z, &eqs, &sc)
+    let cond = jacobian(p, ws, &z, &eqs, &sc, false)
         .map(|j| {
             let s = j.singular_values();
             let max = s.max();
