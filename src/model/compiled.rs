@@ -946,9 +946,18 @@ impl Compiled {
                 [f[0].d, f[1].d, f[2].d, m[0].d, m[1].d, m[2].d]
             };
             let mut last = tangents(&ev);
+            // the accelerations' tangents fed to the passes so far (the first pass had 0)
+            let mut fed: Vec<[[f64; LANES]; 9]> = vec![[[0.0; LANES]; 9]];
             for _ in 0..TANGENT_FIXED_POINT_PASSES {
                 let g = self.accelerations(&ev, s, sc.earth_rate);
-                acc = std::array::from_fn(|i| g[i].with_re(acc_f[i]));
+                let mut x: [[f64; LANES]; 9] = std::array::from_fn(|i| g[i].d);
+                if fed.len() == 2
+                    && let Some(xs) = self.extrapolate_tangent(&fed[0], &fed[1], &x)
+                {
+                    x = xs;
+                }
+                fed.push(x);
+                acc = std::array::from_fn(|i| Tangent { v: acc_f[i], d: x[i] });
                 ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc);
                 let now = tangents(&ev);
                 let mut diff: f64 = 0.0;
@@ -967,6 +976,65 @@ impl Compiled {
         ws.dvalues = dvalues;
         ws.dstack = dstack;
         settled.then_some(ev)
+    }
+
+    /// The fixed point of the accelerations' tangents from three iterates `x0`, `x1`,
+    /// `x2` of [`Compiled::evaluate_dual`]'s tangent passes, or `None` (then the passes
+    /// go on as they are).
+    ///
+    /// One pass maps the tangent fed in to the one out affinely, X ↦ M·X + B, with the
+    /// same M for every lane (the pass is linear in the tangents at fixed values), and
+    /// only the accelerations the program reads enter it. On those rows
+    /// M = D₁·D₀⁺ (D₀ = x1 − x0, D₁ = x2 − x1, least squares over the lanes) and the
+    /// fixed point is (I − M)⁻¹·(x2 − M·x1). The plain iteration converges only linearly
+    /// (the f16's g-load loop: a factor 0.013 a pass, eight passes to 1e-13); from
+    /// the extrapolated tangent two passes confirm it by the same test as before.
+    fn extrapolate_tangent(
+        &self,
+        x0: &[[f64; LANES]; 9],
+        x1: &[[f64; LANES]; 9],
+        x2: &[[f64; LANES]; 9],
+    ) -> Option<[[f64; LANES]; 9]> {
+        use nalgebra::DMatrix;
+        let mut rows: Vec<usize> = self
+            .inputs
+            .iter()
+            .filter_map(|&(_, w)| match w {
+                In::Accel(i) => Some(i),
+                _ => None,
+            })
+            .collect();
+        rows.sort_unstable();
+        rows.dedup();
+        let r = rows.len();
+        if r == 0 {
+            return None;
+        }
+        let m_of = |x: &[[f64; LANES]; 9]| DMatrix::from_fn(r, LANES, |i, l| x[rows[i]][l]);
+        let (a0, a1, a2) = (m_of(x0), m_of(x1), m_of(x2));
+        let d0 = &a1 - &a0;
+        let d1 = &a2 - &a1;
+        let svd = d0.clone().svd(true, true);
+        let smax = svd.singular_values.max();
+        if !(smax > 0.0) || svd.singular_values.min() <= 1e-10 * smax {
+            // a read acceleration that no lane moves (or two that move together): the
+            // lanes do not determine M
+            return None;
+        }
+        let pinv = svd.pseudo_inverse(0.0).ok()?;
+        let m = &d1 * pinv;
+        let b = &a2 - &m * &a1;
+        let fixed = (DMatrix::identity(r, r) - &m).lu().solve(&b)?;
+        if !fixed.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        let mut out = *x2;
+        for (i, &row) in rows.iter().enumerate() {
+            for l in 0..LANES {
+                out[row][l] = fixed[(i, l)];
+            }
+        }
+        Some(out)
     }
 
     /// Pilot and CG accelerations of an evaluation (see `In::Accel`).
