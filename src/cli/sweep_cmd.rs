@@ -347,12 +347,12 @@ fn run_sweep(r: &SweepRunArgs, raw_args: &[OsString]) -> crate::Result<i32> {
     };
     let command = canonical_command(raw_args);
     let started = std::time::Instant::now();
-    let mut files: Vec<(String, Vec<u8>)> = Vec::new();
+    let mut files: Vec<(String, Vec<Vec<u8>>)> = Vec::new();
     let mut worst: Option<u8> = None;
     let mut any_trimmed = false;
     let mut lines = Vec::new();
     let mut index_links = Vec::new();
-    for (mass, cg) in &loadings {
+    for (k, (mass, cg)) in loadings.iter().enumerate() {
         let mut cargs = c.clone();
         cargs.mass = mass.clone();
         cargs.cg_x = cg.clone();
@@ -427,13 +427,14 @@ fn run_sweep(r: &SweepRunArgs, raw_args: &[OsString]) -> crate::Result<i32> {
             ));
             files.push((
                 format!("{prefix}shard.json"),
-                output::shard_json(&raw).into_bytes(),
+                vec![output::shard_json(&raw).into_bytes()],
             ));
             any_trimmed = true;
             continue;
         }
         let t_compute = started.elapsed();
-        let s = sweep::finish(raw, &criteria)?;
+        // grading and rendering on the pool too (--threads)
+        let s = pool.install(|| sweep::finish(raw, &criteria))?;
         let su = match &unc {
             Some(u) => Some(sweep_uncertainty(
                 &s,
@@ -452,8 +453,8 @@ fn run_sweep(r: &SweepRunArgs, raw_args: &[OsString]) -> crate::Result<i32> {
         any_trimmed |= s.n_trimmed() > 0;
         worst = worst.max(s.worst_level());
         lines.push(summary_line(&s));
-        for (name, bytes) in output::files_with(&s, &criteria, su.as_ref()) {
-            files.push((format!("{prefix}{name}"), bytes));
+        for (name, parts) in pool.install(|| output::files_with_parts(&s, &criteria, su.as_ref())) {
+            files.push((format!("{prefix}{name}"), parts));
         }
         if std::env::var_os("FQ_SWEEP_TIMING").is_some() {
             errln!(
@@ -463,14 +464,20 @@ fn run_sweep(r: &SweepRunArgs, raw_args: &[OsString]) -> crate::Result<i32> {
                 (started.elapsed() - t_finish).as_secs_f64()
             );
         }
+        if k + 1 == loadings.len() {
+            // The last sweep is not needed again: leave its many small allocations to
+            // the process's exit instead of freeing them one by one (a tenth of a
+            // second on a 10^4-point grid).
+            std::mem::forget(s);
+        }
     }
     if loadings.len() > 1 && shard.is_none() {
         files.push((
             "index.html".into(),
-            loadings_index(&command, &index_links).into_bytes(),
+            vec![loadings_index(&command, &index_links).into_bytes()],
         ));
     }
-    output::write_dir_atomic(&out, &files)?;
+    pool.install(|| output::write_dir_atomic_parts(&out, &files))?;
     for l in &lines {
         outln!("{l}");
     }

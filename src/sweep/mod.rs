@@ -491,15 +491,17 @@ pub fn finish(mut raw: RawSweep, criteria_set: &CriteriaSet) -> crate::Result<Sw
             raw.points.len()
         )));
     }
-    // Restore the eigenvectors onto the modes, then track.
+    // Restore the eigenvectors onto the modes (moved out of the points, not copied:
+    // tracking hands them back), then track.
     let mut sets: Vec<Option<Vec<modes::Mode>>> = raw
         .points
-        .iter()
+        .iter_mut()
         .map(|p| {
-            p.modes.as_ref().map(|ms| {
-                let mut v = ms.modes.clone();
-                for (m, vec) in v.iter_mut().zip(&p.vectors) {
-                    m.vector = vec.clone();
+            let vectors = &p.vectors;
+            p.modes.as_mut().map(|ms| {
+                let mut v = std::mem::take(&mut ms.modes);
+                for (m, vec) in v.iter_mut().zip(vectors) {
+                    m.vector.clone_from(vec);
                 }
                 v
             })
@@ -507,10 +509,13 @@ pub fn finish(mut raw: RawSweep, criteria_set: &CriteriaSet) -> crate::Result<Sw
         .collect();
     let summary = track::track(g.altitude.values.len(), g.speed.values.len(), &mut sets);
     let (class, category, phase) = class_selection(&meta.classification)?;
+    // Grading is independent from point to point: in parallel (on the caller's rayon
+    // pool), in grid order.
     let points = raw
         .points
-        .into_iter()
+        .into_par_iter()
         .zip(sets)
+        .with_min_len(64)
         .map(|(mut p, tracked)| {
             let (mut mv, mut asm) = (None, None);
             if let (Some(ms), Some(t)) = (p.modes.as_mut(), tracked) {

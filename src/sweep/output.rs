@@ -5,6 +5,7 @@ use super::html::{self, HtmlSection};
 use super::maps::{self, Boundary, Cell, MapGrid};
 use super::{Point, RawSweep, SCHEMA_VERSION, Sweep};
 use crate::criteria::CriteriaSet;
+use crate::modes::ModeName;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -57,6 +58,106 @@ fn criteria_ids(s: &Sweep, criteria: &CriteriaSet) -> Vec<String> {
 
 /// `points.csv`: one row per grid point; empty cells where a value does not exist.
 pub fn points_csv(s: &Sweep, criteria: &CriteriaSet) -> String {
+    let parts = points_csv_parts(s, criteria);
+    let mut out = String::with_capacity(parts.iter().map(String::len).sum());
+    for p in &parts {
+        out.push_str(p);
+    }
+    out
+}
+
+/// Points per piece of the files written in pieces (`points.csv`, `sweep.json`).
+const CHUNK_POINTS: usize = 128;
+
+/// Append a number as [`num`] writes it.
+fn push_num(out: &mut String, v: Option<f64>) {
+    if let Some(x) = v
+        && x.is_finite()
+    {
+        let _ = write!(out, "{x}");
+    }
+}
+
+/// Append a CSV field, quoted as [`csv_field`] quotes it.
+fn push_field(out: &mut String, s: &str) {
+    if s.contains([',', '"', '\n', '\r']) {
+        out.push_str(&csv_field(s));
+    } else {
+        out.push_str(s);
+    }
+}
+
+/// One row of `points.csv` (with its newline).
+fn csv_row(out: &mut String, p: &Point, sas: bool, columns: &[Option<ModeName>], ids: &[String]) {
+    let r = &p.raw;
+    let t = r.trim.as_ref();
+    let _ = write!(out, "{}", r.index);
+    for v in [r.altitude_m, r.mach, r.tas_m_s, r.cas_m_s, r.eas_m_s] {
+        out.push(',');
+        push_num(out, Some(v));
+    }
+    out.push(',');
+    push_field(out, &r.status);
+    out.push(',');
+    push_field(out, r.reason.as_deref().unwrap_or(""));
+    out.push(',');
+    if let Some(l) = p.overall_level() {
+        let _ = write!(out, "{l}");
+    }
+    for v in [
+        t.map(|t| t.alpha_rad),
+        t.map(|t| t.theta_rad),
+        t.map(|t| t.elevator_cmd),
+        t.and_then(|t| t.throttle_cmd),
+    ] {
+        out.push(',');
+        push_num(out, v);
+    }
+    out.push(',');
+    if let Some(t) = t {
+        out.push_str(if t.warm_start { "true" } else { "false" });
+    }
+    if sas {
+        out.push(',');
+        if let Some(l) = p.bare_overall_level {
+            let _ = write!(out, "{l}");
+        }
+    }
+    for &name in columns {
+        // as Point::mode(column name)
+        let md = name.and_then(|n| r.modes.as_ref().and_then(|m| m.get(n)));
+        for v in [
+            md.map(|x| x.eigenvalue[0]),
+            md.map(|x| x.eigenvalue[1]),
+            md.map(|x| x.wn_rad_s),
+            md.filter(|x| x.is_oscillatory()).map(|x| x.zeta),
+            md.map(|x| x.confidence),
+        ] {
+            out.push(',');
+            push_num(out, v);
+        }
+    }
+    for id in ids {
+        let e = p
+            .assessment
+            .as_ref()
+            .and_then(|a| a.entries.iter().find(|e| &e.id == id));
+        out.push(',');
+        push_num(out, e.and_then(|e| e.value));
+        out.push(',');
+        if let Some(l) = e.and_then(|e| e.level) {
+            let _ = write!(out, "{l}");
+        }
+        out.push(',');
+        push_num(out, e.and_then(|e| e.margin));
+    }
+    out.push('\n');
+}
+
+/// `points.csv` in pieces, one after the other: the header, then the rows in chunks
+/// formatted in parallel (on the caller's rayon pool).
+pub fn points_csv_parts(s: &Sweep, criteria: &CriteriaSet) -> Vec<String> {
+    use rayon::prelude::*;
     let ids = criteria_ids(s, criteria);
     let mut head: Vec<String> = [
         "index",
@@ -91,59 +192,24 @@ pub fn points_csv(s: &Sweep, criteria: &CriteriaSet) -> String {
             head.push(format!("{id}_{q}"));
         }
     }
-    let mut out = head.join(",");
-    out.push('\n');
-    for p in &s.points {
-        let r = &p.raw;
-        let t = r.trim.as_ref();
-        let mut row = vec![
-            r.index.to_string(),
-            num(Some(r.altitude_m)),
-            num(Some(r.mach)),
-            num(Some(r.tas_m_s)),
-            num(Some(r.cas_m_s)),
-            num(Some(r.eas_m_s)),
-            csv_field(&r.status),
-            csv_field(r.reason.as_deref().unwrap_or("")),
-            p.overall_level().map(|l| l.to_string()).unwrap_or_default(),
-            num(t.map(|t| t.alpha_rad)),
-            num(t.map(|t| t.theta_rad)),
-            num(t.map(|t| t.elevator_cmd)),
-            num(t.and_then(|t| t.throttle_cmd)),
-            t.map(|t| t.warm_start.to_string()).unwrap_or_default(),
-        ];
-        if sas {
-            row.push(
-                p.bare_overall_level
-                    .map(|l| l.to_string())
-                    .unwrap_or_default(),
-            );
-        }
-        for m in MODE_COLUMNS {
-            let md = p.mode(m);
-            row.push(num(md.map(|x| x.eigenvalue[0])));
-            row.push(num(md.map(|x| x.eigenvalue[1])));
-            row.push(num(md.map(|x| x.wn_rad_s)));
-            row.push(num(md.filter(|x| x.is_oscillatory()).map(|x| x.zeta)));
-            row.push(num(md.map(|x| x.confidence)));
-        }
-        for id in &ids {
-            let e = p
-                .assessment
-                .as_ref()
-                .and_then(|a| a.entries.iter().find(|e| &e.id == id));
-            row.push(num(e.and_then(|e| e.value)));
-            row.push(
-                e.and_then(|e| e.level)
-                    .map(|l| l.to_string())
-                    .unwrap_or_default(),
-            );
-            row.push(num(e.and_then(|e| e.margin)));
-        }
-        out.push_str(&row.join(","));
-        out.push('\n');
-    }
-    out
+    let mut first = head.join(",");
+    first.push('\n');
+    let columns: Vec<Option<ModeName>> = MODE_COLUMNS.iter().map(|m| ModeName::parse(m)).collect();
+    let rows: Vec<String> = s
+        .points
+        .par_chunks(CHUNK_POINTS)
+        .map(|pts| {
+            let mut out = String::with_capacity(pts.len() * 1024);
+            for p in pts {
+                csv_row(&mut out, p, sas, &columns, &ids);
+            }
+            out
+        })
+        .collect();
+    let mut parts = Vec::with_capacity(rows.len() + 1);
+    parts.push(first);
+    parts.extend(rows);
+    parts
 }
 
 /// One graded requirement at a point in `sweep.json`: what varies from point to point
@@ -188,7 +254,7 @@ struct PointWire<'a> {
     detail: Option<&'a str>,
     trim: Option<&'a super::TrimSummary>,
     modes: Option<&'a [crate::modes::Mode]>,
-    mode_summary: Option<serde_json::Value>,
+    mode_summary: Option<ModeSummaryWire>,
     approximations: Option<&'a [crate::modes::Approximation]>,
     mode_values: Option<&'a crate::criteria::ModeValues>,
     criteria: Option<CriteriaWire<'a>>,
@@ -199,6 +265,16 @@ struct PointWire<'a> {
     bare: Option<BareWire<'a>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     sas_extra_roots: Option<&'a [[f64; 2]]>,
+}
+
+/// The mode set's summary at a point in `sweep.json` (fields in name order, as the
+/// JSON object it replaces wrote them).
+#[derive(serde::Serialize)]
+struct ModeSummaryWire {
+    cap: Option<f64>,
+    dutch_roll_phi_beta: Option<f64>,
+    max_eigen_residual: f64,
+    n_alpha_g_per_rad: f64,
 }
 
 /// With `--sas`: the bare aircraft at a point.
@@ -225,13 +301,11 @@ fn point_wire(p: &Point) -> PointWire<'_> {
         detail: r.detail.as_deref(),
         trim: r.trim.as_ref(),
         modes: r.modes.as_ref().map(|m| m.modes.as_slice()),
-        mode_summary: r.modes.as_ref().map(|m| {
-            serde_json::json!({
-                "dutch_roll_phi_beta": m.dutch_roll_phi_beta,
-                "n_alpha_g_per_rad": m.n_alpha_g_per_rad,
-                "cap": m.cap,
-                "max_eigen_residual": m.max_eigen_residual,
-            })
+        mode_summary: r.modes.as_ref().map(|m| ModeSummaryWire {
+            cap: m.cap,
+            dutch_roll_phi_beta: m.dutch_roll_phi_beta,
+            max_eigen_residual: m.max_eigen_residual,
+            n_alpha_g_per_rad: m.n_alpha_g_per_rad,
         }),
         approximations: r.modes.as_ref().map(|m| m.approximations.as_slice()),
         mode_values: p.mode_values.as_ref(),
@@ -269,6 +343,71 @@ fn point_wire(p: &Point) -> PointWire<'_> {
 /// `sweep.json` (schema `fq-sweep/1`, documented in `src/report/SCHEMA.md`): compact
 /// JSON at full precision.
 pub fn sweep_json(s: &Sweep, criteria: &CriteriaSet) -> String {
+    let w = sweep_wire(s, criteria, s.points.iter().map(point_wire).collect());
+    serde_json::to_string(&w).unwrap_or_else(|e| {
+        serde_json::json!({"schema_version": SCHEMA_VERSION, "error": e.to_string()}).to_string()
+    })
+}
+
+/// The whole of `sweep.json`.
+#[derive(serde::Serialize)]
+struct SweepWire<'a> {
+    schema_version: &'static str,
+    fq_version: &'static str,
+    request: &'a super::SweepMeta,
+    conventions: serde_json::Value,
+    requirements: Vec<serde_json::Value>,
+    cooper_harper: Vec<serde_json::Value>,
+    summary: serde_json::Value,
+    /// The last field: [`sweep_json_parts`] relies on it.
+    points: Vec<PointWire<'a>>,
+}
+
+/// `sweep.json` in pieces whose concatenation is [`sweep_json`]: the document up to
+/// the points array, the points in chunks serialised in parallel (on the caller's
+/// rayon pool), then the closing brackets.
+pub fn sweep_json_parts(s: &Sweep, criteria: &CriteriaSet) -> Vec<Vec<u8>> {
+    use rayon::prelude::*;
+    let whole = || vec![sweep_json(s, criteria).into_bytes()];
+    let Ok(mut head) = serde_json::to_vec(&sweep_wire(s, criteria, Vec::new())) else {
+        return whole();
+    };
+    // compact JSON of the document with no points ends `"points":[]}`
+    if !head.ends_with(b"\"points\":[]}") {
+        return whole();
+    }
+    head.truncate(head.len() - 2);
+    let chunks: Result<Vec<Vec<u8>>, serde_json::Error> = s
+        .points
+        .par_chunks(CHUNK_POINTS)
+        .enumerate()
+        .map(|(c, pts)| {
+            let mut buf = Vec::with_capacity(pts.len() * 10 * 1024);
+            for (i, p) in pts.iter().enumerate() {
+                if c > 0 || i > 0 {
+                    buf.push(b',');
+                }
+                serde_json::to_writer(&mut buf, &point_wire(p))?;
+            }
+            Ok(buf)
+        })
+        .collect();
+    let Ok(chunks) = chunks else {
+        return whole();
+    };
+    let mut parts = Vec::with_capacity(chunks.len() + 2);
+    parts.push(head);
+    parts.extend(chunks);
+    parts.push(b"]}".to_vec());
+    parts
+}
+
+/// The document of `sweep.json` around the given points.
+fn sweep_wire<'a>(
+    s: &'a Sweep,
+    criteria: &CriteriaSet,
+    points: Vec<PointWire<'a>>,
+) -> SweepWire<'a> {
     let mut status = BTreeMap::new();
     let mut levels = BTreeMap::new();
     for p in &s.points {
@@ -301,18 +440,7 @@ pub fn sweep_json(s: &Sweep, criteria: &CriteriaSet) -> String {
                 .and_then(|c| serde_json::to_value(c).ok())
         })
         .collect();
-    #[derive(serde::Serialize)]
-    struct SweepWire<'a> {
-        schema_version: &'static str,
-        fq_version: &'static str,
-        request: &'a super::SweepMeta,
-        conventions: serde_json::Value,
-        requirements: Vec<serde_json::Value>,
-        cooper_harper: Vec<serde_json::Value>,
-        summary: serde_json::Value,
-        points: Vec<PointWire<'a>>,
-    }
-    let w = SweepWire {
+    SweepWire {
         schema_version: SCHEMA_VERSION,
         fq_version: env!("CARGO_PKG_VERSION"),
         request: &s.meta,
@@ -332,11 +460,8 @@ pub fn sweep_json(s: &Sweep, criteria: &CriteriaSet) -> String {
             "worst_level": s.worst_level(),
             "tracking": {"seeds": s.tracking_seeds, "renamed": s.tracking_renamed},
         }),
-        points: s.points.iter().map(point_wire).collect(),
-    };
-    serde_json::to_string(&w).unwrap_or_else(|e| {
-        serde_json::json!({"schema_version": SCHEMA_VERSION, "error": e.to_string()}).to_string()
-    })
+        points,
+    }
 }
 
 /// The shard file of a partial sweep (`shard.json`), read back by `fq sweep merge`.
@@ -421,41 +546,50 @@ pub struct MapFile {
     pub svg: String,
 }
 
-/// Every map of a sweep.
+/// One map still to be drawn.
+type MapJob<'a> = Box<dyn Fn() -> MapFile + Send + Sync + 'a>;
+
+/// Every map of a sweep (drawn in parallel on the caller's rayon pool, listed in a
+/// fixed order).
 pub fn maps(s: &Sweep, criteria: &CriteriaSet) -> Vec<MapFile> {
-    let g = map_grid(s);
-    let mut out = Vec::new();
+    use rayon::prelude::*;
+    let g = &map_grid(s);
+    let mut jobs: Vec<MapJob> = Vec::new();
     let level_cell = |level: Option<u8>, regime: Option<String>| Cell::Trimmed { level, regime };
-    let overall = cells(s, |p| level_cell(p.overall_level(), None));
     let augmented = s.meta.sas.as_ref().map(|a| a.gains_file.as_str());
-    let title = match augmented {
-        Some(_) => format!(
-            "{}: overall Level, augmented (worst requirement)",
-            s.meta.model_name
-        ),
-        None => format!("{}: overall Level (worst requirement)", s.meta.model_name),
-    };
-    out.push(MapFile {
-        file: "level_overall.svg".into(),
-        svg: maps::level_map_svg(&g, &title, &overall),
-        title,
-        caption: match augmented {
-            Some(f) => format!("The augmented aircraft (the loops of {f} closed at every point, the same gains everywhere): the worst MIL-F-8785C Level over every graded requirement; points that do not trim, or whose augmented modes cannot be named, are shown by reason and never given a Level. The per-mode maps below are the augmented aircraft's too."),
-            None => "The worst MIL-F-8785C Level over every graded requirement at each trimmed point; points that do not trim are shown by reason and never given a Level.".into(),
-        },
-    });
-    if augmented.is_some() {
-        let bare = cells(s, |p| level_cell(p.bare_overall_level, None));
-        let title = format!(
-            "{}: overall Level, bare aircraft (worst requirement)",
-            s.meta.model_name
-        );
-        out.push(MapFile {
-            file: "level_overall_bare.svg".into(),
-            svg: maps::level_map_svg(&g, &title, &bare),
+    jobs.push(Box::new(move || {
+        let overall = cells(s, |p| level_cell(p.overall_level(), None));
+        let title = match augmented {
+            Some(_) => format!(
+                "{}: overall Level, augmented (worst requirement)",
+                s.meta.model_name
+            ),
+            None => format!("{}: overall Level (worst requirement)", s.meta.model_name),
+        };
+        MapFile {
+            file: "level_overall.svg".into(),
+            svg: maps::level_map_svg(g, &title, &overall),
             title,
-            caption: "The same points without the augmentation, for comparison with the augmented map above.".into(),
-        });
+            caption: match augmented {
+                Some(f) => format!("The augmented aircraft (the loops of {f} closed at every point, the same gains everywhere): the worst MIL-F-8785C Level over every graded requirement; points that do not trim, or whose augmented modes cannot be named, are shown by reason and never given a Level. The per-mode maps below are the augmented aircraft's too."),
+                None => "The worst MIL-F-8785C Level over every graded requirement at each trimmed point; points that do not trim are shown by reason and never given a Level.".into(),
+            },
+        }
+    }));
+    if augmented.is_some() {
+        jobs.push(Box::new(move || {
+            let bare = cells(s, |p| level_cell(p.bare_overall_level, None));
+            let title = format!(
+                "{}: overall Level, bare aircraft (worst requirement)",
+                s.meta.model_name
+            );
+            MapFile {
+                file: "level_overall_bare.svg".into(),
+                svg: maps::level_map_svg(g, &title, &bare),
+                title,
+                caption: "The same points without the augmentation, for comparison with the augmented map above.".into(),
+            }
+        }));
     }
     for (mode, label) in [
         ("short_period", "short period"),
@@ -464,41 +598,45 @@ pub fn maps(s: &Sweep, criteria: &CriteriaSet) -> Vec<MapFile> {
         ("roll", "roll mode"),
         ("spiral", "spiral"),
     ] {
-        let c = cells(s, |p| {
-            let rg = regime(p, mode);
-            let lvl = match &rg {
-                Some(r) if r == "roll_spiral" => p.mode_level("roll_spiral"),
-                _ => p.mode_level(mode),
-            };
-            level_cell(lvl, rg)
-        });
-        let title = format!("{}: {label} Level", s.meta.model_name);
-        out.push(MapFile {
-            file: format!("level_{mode}.svg"),
-            svg: maps::level_map_svg(&g, &title, &c),
-            title,
-            caption: format!("Worst Level of the {label} requirements, with modes tracked from point to point; where the classical {label} does not exist its non-classical replacement is named."),
-        });
+        jobs.push(Box::new(move || {
+            let c = cells(s, |p| {
+                let rg = regime(p, mode);
+                let lvl = match &rg {
+                    Some(r) if r == "roll_spiral" => p.mode_level("roll_spiral"),
+                    _ => p.mode_level(mode),
+                };
+                level_cell(lvl, rg)
+            });
+            let title = format!("{}: {label} Level", s.meta.model_name);
+            MapFile {
+                file: format!("level_{mode}.svg"),
+                svg: maps::level_map_svg(g, &title, &c),
+                title,
+                caption: format!("Worst Level of the {label} requirements, with modes tracked from point to point; where the classical {label} does not exist its non-classical replacement is named."),
+            }
+        }));
     }
-    let cap_level = |p: &Point| {
-        p.assessment.as_ref().and_then(|a| {
-            a.entries
-                .iter()
-                .filter(|e| e.quantity == "cap")
-                .filter_map(|e| e.level)
-                .max()
-        })
-    };
-    let c = cells(s, |p| level_cell(cap_level(p), None));
-    let title = format!("{}: CAP Level", s.meta.model_name);
-    out.push(MapFile {
-        file: "level_cap.svg".into(),
-        svg: maps::level_map_svg(&g, &title, &c),
-        title,
-        caption: "Level of the control anticipation parameter CAP = omega_sp^2/(n/alpha) (MIL-F-8785C 3.2.2.1.1, Figures 1-3).".into(),
-    });
+    jobs.push(Box::new(move || {
+        let cap_level = |p: &Point| {
+            p.assessment.as_ref().and_then(|a| {
+                a.entries
+                    .iter()
+                    .filter(|e| e.quantity == "cap")
+                    .filter_map(|e| e.level)
+                    .max()
+            })
+        };
+        let c = cells(s, |p| level_cell(cap_level(p), None));
+        let title = format!("{}: CAP Level", s.meta.model_name);
+        MapFile {
+            file: "level_cap.svg".into(),
+            svg: maps::level_map_svg(g, &title, &c),
+            title,
+            caption: "Level of the control anticipation parameter CAP = omega_sp^2/(n/alpha) (MIL-F-8785C 3.2.2.1.1, Figures 1-3).".into(),
+        }
+    }));
 
-    type Getter = Box<dyn Fn(&Point) -> Option<f64>>;
+    type Getter = Box<dyn Fn(&Point) -> Option<f64> + Send + Sync>;
     /// file, what, unit label, value, (mode, quantity) of its Level bounds
     type Contour<'a> = (
         &'a str,
@@ -573,44 +711,46 @@ pub fn maps(s: &Sweep, criteria: &CriteriaSet) -> Vec<MapFile> {
         ),
     ];
     for (file, what, unit, get, q) in contours {
-        let values: Vec<Option<f64>> = s
-            .points
-            .iter()
-            .map(|p| {
-                if p.assessment.is_some() {
-                    get(p).filter(|v| v.is_finite())
-                } else {
-                    None
-                }
-            })
-            .collect();
-        let c = cells(s, |_| level_cell(None, None));
-        let b = q
-            .map(|(m, qn)| boundaries(criteria, s, m, qn))
-            .unwrap_or_default();
-        let title = format!("{}: {what}", s.meta.model_name);
-        let mut caption = format!(
-            "{what} ({unit}) at each trimmed point; blank where the mode does not exist or the value is not defined"
-        );
-        if q.is_none() {
-            caption.push_str(
-                "; its Level bounds depend on n/alpha, so they are drawn on the CAP map instead",
+        jobs.push(Box::new(move || {
+            let values: Vec<Option<f64>> = s
+                .points
+                .iter()
+                .map(|p| {
+                    if p.assessment.is_some() {
+                        get(p).filter(|v| v.is_finite())
+                    } else {
+                        None
+                    }
+                })
+                .collect();
+            let c = cells(s, |_| level_cell(None, None));
+            let b = q
+                .map(|(m, qn)| boundaries(criteria, s, m, qn))
+                .unwrap_or_default();
+            let title = format!("{}: {what}", s.meta.model_name);
+            let mut caption = format!(
+                "{what} ({unit}) at each trimmed point; blank where the mode does not exist or the value is not defined"
             );
-        } else {
-            caption.push_str("; the Level boundaries of the requirements that apply are drawn and labelled (unadjusted bounds)");
-        }
-        if file == "contour_t2_s.svg" {
-            caption.push_str("; a convergent spiral has no time to double and is left blank");
-        }
-        caption.push('.');
-        out.push(MapFile {
-            file: file.into(),
-            svg: maps::contour_map_svg(&g, &title, unit, &values, &c, &b),
-            title,
-            caption,
-        });
+            if q.is_none() {
+                caption.push_str(
+                    "; its Level bounds depend on n/alpha, so they are drawn on the CAP map instead",
+                );
+            } else {
+                caption.push_str("; the Level boundaries of the requirements that apply are drawn and labelled (unadjusted bounds)");
+            }
+            if file == "contour_t2_s.svg" {
+                caption.push_str("; a convergent spiral has no time to double and is left blank");
+            }
+            caption.push('.');
+            MapFile {
+                file: file.into(),
+                svg: maps::contour_map_svg(g, &title, unit, &values, &c, &b),
+                title,
+                caption,
+            }
+        }));
     }
-    out
+    jobs.par_iter().map(|job| job()).collect()
 }
 
 /// The meta table of the page.
@@ -830,9 +970,22 @@ pub fn files_with(
     criteria: &CriteriaSet,
     u: Option<&SweepUncertainty>,
 ) -> Vec<(String, Vec<u8>)> {
+    files_with_parts(s, criteria, u)
+        .into_iter()
+        .map(|(name, parts)| (name, parts.concat()))
+        .collect()
+}
+
+/// As [`files_with`], each file in pieces to be written one after the other (for
+/// [`write_dir_atomic_parts`]); made in parallel on the caller's rayon pool.
+pub fn files_with_parts(
+    s: &Sweep,
+    criteria: &CriteriaSet,
+    u: Option<&SweepUncertainty>,
+) -> Vec<(String, Vec<Vec<u8>>)> {
     let ((mut maps, csv), json) = rayon::join(
-        || rayon::join(|| maps(s, criteria), || points_csv(s, criteria)),
-        || sweep_json(s, criteria),
+        || rayon::join(|| maps(s, criteria), || points_csv_parts(s, criteria)),
+        || sweep_json_parts(s, criteria),
     );
     let mut extra = Vec::new();
     if let Some(u) = u {
@@ -875,16 +1028,22 @@ pub fn files_with(
         );
         extra.push((
             "uncertainty.csv".to_string(),
-            uncertainty_csv(s, u).into_bytes(),
+            vec![uncertainty_csv(s, u).into_bytes()],
         ));
     }
     let mut f = vec![
-        ("points.csv".to_string(), csv.into_bytes()),
-        ("sweep.json".to_string(), json.into_bytes()),
-        ("index.html".to_string(), index_html(s, &maps).into_bytes()),
+        (
+            "points.csv".to_string(),
+            csv.into_iter().map(String::into_bytes).collect(),
+        ),
+        ("sweep.json".to_string(), json),
+        (
+            "index.html".to_string(),
+            vec![index_html(s, &maps).into_bytes()],
+        ),
     ];
     for m in maps {
-        f.push((m.file, m.svg.into_bytes()));
+        f.push((m.file, vec![m.svg.into_bytes()]));
     }
     f.extend(extra);
     f
@@ -921,6 +1080,29 @@ fn unique(dir: &Path, stem: &str, what: &str) -> PathBuf {
 /// `report.json`, `index.html`). On failure the old directory is left as it was and
 /// no temporary files remain.
 pub fn write_dir_atomic(target: &Path, files: &[(String, Vec<u8>)]) -> crate::Result<()> {
+    let files: Vec<(&str, Vec<&[u8]>)> = files
+        .iter()
+        .map(|(name, bytes)| (name.as_str(), vec![bytes.as_slice()]))
+        .collect();
+    write_pieces_atomic(target, &files)
+}
+
+/// As [`write_dir_atomic`], each file given in pieces written one after the other;
+/// the files are written in parallel (on the caller's rayon pool).
+pub fn write_dir_atomic_parts(
+    target: &Path,
+    files: &[(String, Vec<Vec<u8>>)],
+) -> crate::Result<()> {
+    let files: Vec<(&str, Vec<&[u8]>)> = files
+        .iter()
+        .map(|(name, parts)| (name.as_str(), parts.iter().map(Vec::as_slice).collect()))
+        .collect();
+    write_pieces_atomic(target, &files)
+}
+
+fn write_pieces_atomic(target: &Path, files: &[(&str, Vec<&[u8]>)]) -> crate::Result<()> {
+    use rayon::prelude::*;
+    use std::io::Write as _;
     let parent = target
         .parent()
         .filter(|d| !d.as_os_str().is_empty())
@@ -960,13 +1142,20 @@ pub fn write_dir_atomic(target: &Path, files: &[(String, Vec<u8>)]) -> crate::Re
     let tmp = unique(parent, &stem, "new");
     let result = (|| -> crate::Result<()> {
         std::fs::create_dir(&tmp).map_err(|e| crate::Error::io(&tmp, e))?;
-        for (name, bytes) in files {
+        for (name, _) in files {
             let p = tmp.join(name);
             if let Some(d) = p.parent() {
                 std::fs::create_dir_all(d).map_err(|e| crate::Error::io(d, e))?;
             }
-            std::fs::write(&p, bytes).map_err(|e| crate::Error::io(&p, e))?;
         }
+        files.par_iter().try_for_each(|(name, pieces)| -> crate::Result<()> {
+            let p = tmp.join(name);
+            let mut f = std::fs::File::create(&p).map_err(|e| crate::Error::io(&p, e))?;
+            for b in pieces {
+                f.write_all(b).map_err(|e| crate::Error::io(&p, e))?;
+            }
+            Ok(())
+        })?;
         // Move the old set aside, the new one in; retry if another run got in between.
         for _ in 0..50 {
             let old = unique(parent, &stem, "old");

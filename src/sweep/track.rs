@@ -151,8 +151,10 @@ pub fn track(n_rows: usize, n_cols: usize, points: &mut [Option<Vec<Mode>>]) -> 
             if fresh.is_empty() {
                 continue;
             }
-            // one copy of the parent's modes for all its new neighbours
-            let parent = points[k].clone().unwrap_or_default();
+            // the parent's modes lent out (not copied) to its new neighbours, then put back
+            let Some(parent) = points[k].take() else {
+                continue;
+            };
             for q in fresh {
                 visited[q] = true;
                 if let Some(modes) = points[q].as_mut() {
@@ -160,6 +162,7 @@ pub fn track(n_rows: usize, n_cols: usize, points: &mut [Option<Vec<Mode>>]) -> 
                 }
                 queue.push_back(q);
             }
+            points[k] = Some(parent);
         }
     }
     summary
