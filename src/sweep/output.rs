@@ -6,7 +6,7 @@ use super::maps::{self, Boundary, Cell, MapGrid};
 use super::{Point, RawSweep, SCHEMA_VERSION, Sweep};
 use crate::criteria::CriteriaSet;
 use crate::modes::ModeName;
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -40,18 +40,18 @@ fn csv_field(s: &str) -> String {
 
 /// Requirement ids graded anywhere in the sweep, in criteria-file order.
 fn criteria_ids(s: &Sweep, criteria: &CriteriaSet) -> Vec<String> {
-    let mut seen = std::collections::BTreeSet::new();
+    let mut seen = std::collections::HashSet::new();
     for p in &s.points {
         if let Some(a) = &p.assessment {
             for e in &a.entries {
-                seen.insert(e.id.clone());
+                seen.insert(e.id.as_str());
             }
         }
     }
     criteria
         .requirements
         .iter()
-        .filter(|r| seen.contains(&r.id))
+        .filter(|r| seen.contains(r.id.as_str()))
         .map(|r| r.id.clone())
         .collect()
 }
@@ -87,8 +87,35 @@ fn push_field(out: &mut String, s: &str) {
     }
 }
 
+/// The requirement columns of `points.csv`.
+struct IdColumns<'a> {
+    /// An id's first column.
+    column: HashMap<&'a str, usize>,
+    /// Each column's id's first column (an id could be listed twice).
+    first: Vec<usize>,
+}
+
+impl<'a> IdColumns<'a> {
+    fn new(ids: &'a [String]) -> IdColumns<'a> {
+        let mut column = HashMap::new();
+        let first = ids
+            .iter()
+            .enumerate()
+            .map(|(k, id)| *column.entry(id.as_str()).or_insert(k))
+            .collect();
+        IdColumns { column, first }
+    }
+}
+
 /// One row of `points.csv` (with its newline).
-fn csv_row(out: &mut String, p: &Point, sas: bool, columns: &[Option<ModeName>], ids: &[String]) {
+fn csv_row<'a>(
+    out: &mut String,
+    p: &'a Point,
+    sas: bool,
+    columns: &[Option<ModeName>],
+    ids: &IdColumns,
+    slots: &mut Vec<Option<&'a crate::criteria::Entry>>,
+) {
     let r = &p.raw;
     let t = r.trim.as_ref();
     let _ = write!(out, "{}", r.index);
@@ -137,11 +164,20 @@ fn csv_row(out: &mut String, p: &Point, sas: bool, columns: &[Option<ModeName>],
             push_num(out, v);
         }
     }
-    for id in ids {
-        let e = p
-            .assessment
-            .as_ref()
-            .and_then(|a| a.entries.iter().find(|e| &e.id == id));
+    // each id's first entry at the point, as `entries.iter().find(|e| e.id == id)`
+    slots.clear();
+    slots.resize(ids.first.len(), None);
+    if let Some(a) = &p.assessment {
+        for e in &a.entries {
+            if let Some(&k) = ids.column.get(e.id.as_str())
+                && slots[k].is_none()
+            {
+                slots[k] = Some(e);
+            }
+        }
+    }
+    for &k in &ids.first {
+        let e = slots[k];
         out.push(',');
         push_num(out, e.and_then(|e| e.value));
         out.push(',');
@@ -195,13 +231,15 @@ pub fn points_csv_parts(s: &Sweep, criteria: &CriteriaSet) -> Vec<String> {
     let mut first = head.join(",");
     first.push('\n');
     let columns: Vec<Option<ModeName>> = MODE_COLUMNS.iter().map(|m| ModeName::parse(m)).collect();
+    let id_col = IdColumns::new(&ids);
     let rows: Vec<String> = s
         .points
         .par_chunks(CHUNK_POINTS)
         .map(|pts| {
             let mut out = String::with_capacity(pts.len() * 1024);
+            let mut slots = Vec::new();
             for p in pts {
-                csv_row(&mut out, p, sas, &columns, &ids);
+                csv_row(&mut out, p, sas, &columns, &id_col, &mut slots);
             }
             out
         })
