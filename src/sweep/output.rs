@@ -1186,14 +1186,16 @@ fn write_pieces_atomic(target: &Path, files: &[(&str, Vec<&[u8]>)]) -> crate::Re
                 std::fs::create_dir_all(d).map_err(|e| crate::Error::io(d, e))?;
             }
         }
-        files.par_iter().try_for_each(|(name, pieces)| -> crate::Result<()> {
-            let p = tmp.join(name);
-            let mut f = std::fs::File::create(&p).map_err(|e| crate::Error::io(&p, e))?;
-            for b in pieces {
-                f.write_all(b).map_err(|e| crate::Error::io(&p, e))?;
-            }
-            Ok(())
-        })?;
+        files
+            .par_iter()
+            .try_for_each(|(name, pieces)| -> crate::Result<()> {
+                let p = tmp.join(name);
+                let mut f = std::fs::File::create(&p).map_err(|e| crate::Error::io(&p, e))?;
+                for b in pieces {
+                    f.write_all(b).map_err(|e| crate::Error::io(&p, e))?;
+                }
+                Ok(())
+            })?;
         // Move the old set aside, the new one in; retry if another run got in between.
         for _ in 0..50 {
             let old = unique(parent, &stem, "old");
