@@ -43,6 +43,7 @@ pub struct StaticStability {
     pub cd_trim: f64,
 }
 
+#[derive(Clone, Copy)]
 struct Coeffs {
     cl: f64,
     cd: f64,
@@ -100,8 +101,16 @@ pub fn static_stability(ctx: &Context, trim: &TrimPoint) -> StaticStability {
     let mut al = a0;
     let mut cl_a = crate::fd::central(cp.cl, cm_.cl, h);
     let mut cm_zero = f64::NAN;
+    // the coefficients at the last evaluated alpha: the next pass starts where this one
+    // ended unless the clamp moved it (the evaluation is a function of alpha, so reusing
+    // it gives the same numbers without evaluating the model again)
+    let mut last: (f64, Coeffs) = (a0, c0);
     for _ in 0..30 {
-        let k = at(&mut ws, al, b0);
+        let k = if last.0.to_bits() == al.to_bits() {
+            last.1
+        } else {
+            at(&mut ws, al, b0)
+        };
         if k.cl.abs() < 1e-10 {
             cm_zero = k.cm;
             break;
@@ -111,6 +120,7 @@ pub fn static_stability(ctx: &Context, trim: &TrimPoint) -> StaticStability {
         }
         let next = al - k.cl / cl_a;
         let kn = at(&mut ws, next, b0);
+        last = (next, kn);
         if (kn.cl - k.cl).abs() > 1e-14 {
             cl_a = (kn.cl - k.cl) / (next - al);
         }

@@ -13,17 +13,82 @@ use crate::model::{Controls, Workspace};
 use crate::trim::TrimPoint;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
+use std::borrow::Cow;
+
+/// A signal's name or unit: a string, borrowed for the built-in states, inputs and
+/// outputs (a linearisation names ~80 signals; owning them cost more heap work than
+/// its algebra) and owned for an FCS state's. Reads as a `str` (`Deref`, `as_str`,
+/// `==` with string types, `Display`); serialises as a string.
+#[derive(Clone, PartialEq, Eq, Hash, Serialize)]
+#[serde(transparent)]
+pub struct Label(Cow<'static, str>);
+
+impl Label {
+    /// The text.
+    pub fn as_str(&self) -> &str {
+        &self.0
+    }
+}
+
+impl std::ops::Deref for Label {
+    type Target = str;
+    fn deref(&self) -> &str {
+        &self.0
+    }
+}
+
+impl std::fmt::Debug for Label {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Debug::fmt(self.as_str(), f)
+    }
+}
+
+impl std::fmt::Display for Label {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl From<&'static str> for Label {
+    fn from(s: &'static str) -> Label {
+        Label(Cow::Borrowed(s))
+    }
+}
+
+impl From<String> for Label {
+    fn from(s: String) -> Label {
+        Label(Cow::Owned(s))
+    }
+}
+
+impl PartialEq<str> for Label {
+    fn eq(&self, o: &str) -> bool {
+        self.as_str() == o
+    }
+}
+
+impl PartialEq<&str> for Label {
+    fn eq(&self, o: &&str) -> bool {
+        self.as_str() == *o
+    }
+}
+
+impl PartialEq<String> for Label {
+    fn eq(&self, o: &String) -> bool {
+        self.as_str() == o.as_str()
+    }
+}
 
 /// A named signal with its unit.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Signal {
     /// Name.
-    pub name: String,
+    pub name: Label,
     /// Unit.
-    pub unit: String,
+    pub unit: Label,
 }
 
-fn sig(name: &str, unit: &str) -> Signal {
+fn sig(name: &'static str, unit: &'static str) -> Signal {
     Signal {
         name: name.into(),
         unit: unit.into(),
@@ -336,21 +401,25 @@ pub fn linearise(ctx: &Context, trim: &TrimPoint, opt: &Options) -> crate::Resul
     } else {
         DMatrix::identity(ns, ns)
     };
+    // one solve for A, B and their error estimates side by side: the triangular solves
+    // work column by column, so each column is what its own solve gives, bit for bit
     let lu = e.clone().lu();
-    let a = lu.solve(&a_raw).ok_or_else(|| {
-        crate::Error::numerical(
+    let nu = b_raw.ncols();
+    let mut rhs = DMatrix::zeros(ns, 2 * (ns + nu));
+    rhs.columns_mut(0, ns).copy_from(&a_raw);
+    rhs.columns_mut(ns, nu).copy_from(&b_raw);
+    rhs.columns_mut(ns + nu, ns).copy_from(&a_err);
+    rhs.columns_mut(2 * ns + nu, nu).copy_from(&b_err);
+    if !lu.solve_mut(&mut rhs) {
+        return Err(crate::Error::numerical(
             crate::error::NumericalKind::SingularMatrix,
             "the implicit-form matrix E is singular",
-        )
-    })?;
-    let b = lu.solve(&b_raw).ok_or_else(|| {
-        crate::Error::numerical(
-            crate::error::NumericalKind::SingularMatrix,
-            "the implicit-form matrix E is singular",
-        )
-    })?;
-    let a_error = lu.solve(&a_err).map(|m| m.abs()).unwrap_or(a_err.clone());
-    let b_error = lu.solve(&b_err).map(|m| m.abs()).unwrap_or(b_err.clone());
+        ));
+    }
+    let a = rhs.columns(0, ns).into_owned();
+    let b = rhs.columns(ns, nu).into_owned();
+    let a_error = rhs.columns(ns + nu, ns).abs();
+    let b_error = rhs.columns(2 * ns + nu, nu).abs();
 
     let scale = a.amax().max(1e-12);
     let mut max_rel: f64 = 0.0;
@@ -595,7 +664,10 @@ fn fcs_columns(
     let pickv = |v: &DVector<f64>| DVector::from_fn(rows.len(), |i, _| v[rows[i]]);
     let names = keep
         .iter()
-        .map(|&k| sig(&info[k].name, &info[k].unit))
+        .map(|&k| Signal {
+            name: info[k].name.clone().into(),
+            unit: info[k].unit.clone().into(),
+        })
         .collect();
     Some((
         pick(&a, Some(&rows)),
@@ -948,7 +1020,12 @@ fn sub(full: &StateSpace, rows: &[usize], ins: &[usize], form: &str) -> StateSpa
 }
 
 /// Transform a state-space model to new states z = T x (A' = T A T⁻¹, B' = T B).
-fn transform(ss: &StateSpace, t: &DMatrix<f64>, names: &[(&str, &str)], form: &str) -> StateSpace {
+fn transform(
+    ss: &StateSpace,
+    t: &DMatrix<f64>,
+    names: &[(&'static str, &'static str)],
+    form: &str,
+) -> StateSpace {
     let ti = t
         .clone()
         .try_inverse()

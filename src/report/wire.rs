@@ -413,8 +413,8 @@ pub struct SignalWire {
 fn signals(v: &[Signal]) -> Vec<SignalWire> {
     v.iter()
         .map(|s| SignalWire {
-            name: s.name.clone(),
-            unit: s.unit.clone(),
+            name: s.name.to_string(),
+            unit: s.unit.to_string(),
         })
         .collect()
 }
