@@ -288,44 +288,56 @@ impl Side {
     }
 
     fn describe(&self, symbol: &str, unit: &str) -> String {
-        let unit = if unit == "1" {
-            String::new()
-        } else {
-            format!(" {unit}")
-        };
-        let op = if self.strict { " (strict)" } else { "" };
-        let base = match self.base {
-            Some(b) => format!(" (raised from {b})"),
-            None => String::new(),
-        };
-        format!(
-            "Level {} {} {} {}{}{}{}",
+        use std::fmt::Write;
+        // one string, written in place
+        let mut s = String::with_capacity(48);
+        let _ = write!(
+            s,
+            "Level {} {} {} ",
             self.level,
             if self.is_min { "min" } else { "max" },
-            symbol,
-            fmt_num(self.value),
-            unit,
-            op,
-            base
-        )
+            symbol
+        );
+        push_num(&mut s, self.value);
+        if unit != "1" {
+            s.push(' ');
+            s.push_str(unit);
+        }
+        if self.strict {
+            s.push_str(" (strict)");
+        }
+        if let Some(b) = self.base {
+            let _ = write!(s, " (raised from {b})");
+        }
+        s
     }
 }
 
 /// Numbers in messages: up to 4 significant digits, trailing zeros dropped.
 fn fmt_num(x: f64) -> String {
+    let mut s = String::new();
+    push_num(&mut s, x);
+    s
+}
+
+/// [`fmt_num`] appended to `s`.
+fn push_num(s: &mut String, x: f64) {
+    use std::fmt::Write;
     if !x.is_finite() {
-        return x.to_string();
+        let _ = write!(s, "{x}");
+        return;
     }
     if x == 0.0 {
-        return "0".into();
+        s.push('0');
+        return;
     }
     let mag = x.abs().log10().floor() as i32;
     let decimals = (3 - mag).clamp(0, 8) as usize;
-    let s = format!("{x:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
+    let start = s.len();
+    let _ = write!(s, "{x:.decimals$}");
+    if s[start..].contains('.') {
+        let keep = s[start..].trim_end_matches('0').trim_end_matches('.').len();
+        s.truncate(start + keep);
     }
 }
 
@@ -429,12 +441,15 @@ fn evaluate(
         id: req.id.clone(),
         paragraph: req.paragraph.clone(),
         source: {
-            let c = req.citation();
-            if c.is_empty() {
-                set.source.id.clone()
-            } else {
-                format!("{} {}", set.source.id, c)
+            let mut s = String::with_capacity(set.source.id.len() + 32);
+            s.push_str(&set.source.id);
+            s.push(' ');
+            req.write_citation(&mut s);
+            if s.len() == set.source.id.len() + 1 {
+                // no citation: the source alone
+                s.pop();
             }
+            s
         },
         mode: req.mode.clone(),
         quantity: req.quantity.clone(),

@@ -198,17 +198,30 @@ pub struct Requirement {
 impl Requirement {
     /// "Table IV, p. 13", "Figure 3, p. 16", "p. 23".
     pub fn citation(&self) -> String {
-        let mut parts = Vec::new();
-        if let Some(t) = &self.table {
-            parts.push(format!("Table {t}"));
+        let mut s = String::new();
+        self.write_citation(&mut s);
+        s
+    }
+
+    /// [`Requirement::citation`] appended to `s` (one string, no temporaries: the
+    /// assessment of a point cites every requirement).
+    pub(crate) fn write_citation(&self, s: &mut String) {
+        let parts = [
+            ("Table ", &self.table),
+            ("Figure ", &self.figure),
+            ("p. ", &self.page),
+        ];
+        let mut first = true;
+        for (label, part) in parts {
+            if let Some(p) = part {
+                if !first {
+                    s.push_str(", ");
+                }
+                first = false;
+                s.push_str(label);
+                s.push_str(p);
+            }
         }
-        if let Some(f) = &self.figure {
-            parts.push(format!("Figure {f}"));
-        }
-        if let Some(p) = &self.page {
-            parts.push(format!("p. {p}"));
-        }
-        parts.join(", ")
     }
 
     /// Does it apply to this Class and Category (ignoring Flight Phases)?

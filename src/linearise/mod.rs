@@ -410,7 +410,7 @@ pub fn linearise(ctx: &Context, trim: &TrimPoint, opt: &Options) -> crate::Resul
     rhs.columns_mut(ns, nu).copy_from(&b_raw);
     rhs.columns_mut(ns + nu, ns).copy_from(&a_err);
     rhs.columns_mut(2 * ns + nu, nu).copy_from(&b_err);
-    if !lu.solve_mut(&mut rhs) {
+    if !lu_solve(&lu, &mut rhs) {
         return Err(crate::Error::numerical(
             crate::error::NumericalKind::SingularMatrix,
             "the implicit-form matrix E is singular",
@@ -466,6 +466,44 @@ pub fn linearise(ctx: &Context, trim: &TrimPoint, opt: &Options) -> crate::Resul
         n_alpha_g_per_rad: n_alpha,
         evaluations: ev.count,
     })
+}
+
+/// `lu.solve_mut(rhs)` by the same operations in the same order as nalgebra's: the row
+/// permutation, then per column the unit-lower forward and the upper back substitution,
+/// each update `y := (−c)·x + y` (nalgebra's axpy computes `a·x·1 + 1·y`, the same
+/// number). Bit for bit nalgebra's result, on contiguous columns: its generic axpy over
+/// matrix views cost as much as the rest of the linearisation's algebra.
+#[allow(clippy::float_cmp)] // nalgebra's test for a singular factor is exact zero
+fn lu_solve(lu: &nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>, rhs: &mut DMatrix<f64>) -> bool {
+    let n = rhs.nrows();
+    if n == 0 {
+        return true;
+    }
+    lu.p().permute_rows(rhs);
+    let (l, u) = (lu.l(), lu.u());
+    let (l, u) = (l.as_slice(), u.as_slice());
+    for b in rhs.as_mut_slice().chunks_exact_mut(n) {
+        for i in 0..n - 1 {
+            let coeff = b[i];
+            let li = &l[i * n..(i + 1) * n];
+            for j in i + 1..n {
+                b[j] = -coeff * li[j] + b[j];
+            }
+        }
+        for i in (0..n).rev() {
+            let diag = u[i * n + i];
+            if diag == 0.0 {
+                return false;
+            }
+            let coeff = b[i] / diag;
+            b[i] = coeff;
+            let ui = &u[i * n..i * n + i];
+            for j in 0..i {
+                b[j] = -coeff * ui[j] + b[j];
+            }
+        }
+    }
+    true
 }
 
 /// The rigid-body columns with every FCS filter at steady state: the exact Jacobian
