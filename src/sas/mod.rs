@@ -330,7 +330,10 @@ impl Plant {
         s[(Sensor::Beta.index(), 1)] = 1.0 / vt;
         s[(Sensor::Alpha.index(), 0)] = -w0 / (u0 * u0 + w0 * w0);
         s[(Sensor::Alpha.index(), 2)] = u0 / (u0 * u0 + w0 * w0);
-        let names = rows.iter().map(|&i| full.states[i].name.to_string()).collect();
+        let names = rows
+            .iter()
+            .map(|&i| full.states[i].name.to_string())
+            .collect();
         Plant::new(a, b, g, s, names)
     }
 
