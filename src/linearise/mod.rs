@@ -470,7 +470,7 @@ pub fn linearise(ctx: &Context, trim: &TrimPoint, opt: &Options) -> crate::Resul
 
 /// `lu.solve_mut(rhs)` by the same operations in the same order as nalgebra's: the row
 /// permutation, then per column the unit-lower forward and the upper back substitution,
-/// each update `y := (−c)·x + y` (nalgebra's axpy computes `a·x·1 + 1·y`, the same
+/// each update `y += (−c)·x` (nalgebra's axpy computes `a·x·1 + 1·y`, the same
 /// number). Bit for bit nalgebra's result, on contiguous columns: its generic axpy over
 /// matrix views cost as much as the rest of the linearisation's algebra.
 #[allow(clippy::float_cmp)] // nalgebra's test for a singular factor is exact zero
@@ -487,7 +487,7 @@ fn lu_solve(lu: &nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>, rhs: &mut DMat
             let coeff = b[i];
             let li = &l[i * n..(i + 1) * n];
             for j in i + 1..n {
-                b[j] = -coeff * li[j] + b[j];
+                b[j] += -coeff * li[j];
             }
         }
         for i in (0..n).rev() {
@@ -499,7 +499,7 @@ fn lu_solve(lu: &nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>, rhs: &mut DMat
             b[i] = coeff;
             let ui = &u[i * n..i * n + i];
             for j in 0..i {
-                b[j] = -coeff * ui[j] + b[j];
+                b[j] += -coeff * ui[j];
             }
         }
     }
