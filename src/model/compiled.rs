@@ -957,7 +957,10 @@ impl Compiled {
                     x = xs;
                 }
                 fed.push(x);
-                acc = std::array::from_fn(|i| Tangent { v: acc_f[i], d: x[i] });
+                acc = std::array::from_fn(|i| Tangent {
+                    v: acc_f[i],
+                    d: x[i],
+                });
                 ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc);
                 let now = tangents(&ev);
                 let mut diff: f64 = 0.0;

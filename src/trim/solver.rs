@@ -4,11 +4,11 @@
 //! scaled by their range. Each step holds on its bound every unknown that the descent
 //! direction would push out of the box (an active set) and solves for the others; the
 //! step is projected onto the bounds. The Jacobian is exact
-//! ([`Problem::jacobian_exact_kinked`], dual numbers), with the columns through a kink at
-//! the point by central differences (`fd::central`), unless the context asks for
-//! differences or the model gives no exact derivatives (then every column by
-//! differences). A run whose exact steps stop lowering the cost goes on with differences
-//! for every column before it gives up. Several starting points are tried when the
+//! ([`Problem::jacobian_exact`], dual numbers) unless the context asks for finite
+//! differences or the model gives no exact derivatives; then it is taken by central
+//! differences (`fd::central`). A run whose exact steps stop lowering the cost goes on
+//! with differences before it gives up (at a kink, such as a control on its clip, the
+//! exact Jacobian's mean of the one-sided slopes can hold the iteration there). Several starting points are tried when the
 //! first does not converge (cold start only).
 
 use super::{Problem, RESIDUALS, Residual, TrimPoint, TrimStatus, TrimVariable};
@@ -51,10 +51,9 @@ fn scaled_residuals(
     v.iter().all(|x| x.is_finite()).then_some(v)
 }
 
-/// The scaled Jacobian at `z`: the exact one ([`Problem::jacobian_exact_kinked`]), with
-/// the columns through a kink at `z` by central differences, unless `fd` is set, the
-/// context asks for differences or the model gives no exact derivatives (then every
-/// column by central differences).
+/// The scaled Jacobian at `z`: the exact one ([`Problem::jacobian_exact`]) unless `fd` is
+/// set, the context asks for differences or the model gives no exact derivatives; then
+/// central differences.
 fn jacobian(
     p: &Problem,
     ws: &mut crate::model::Workspace,
@@ -64,20 +63,18 @@ fn jacobian(
     fd: bool,
 ) -> Option<DMatrix<f64>> {
     let n = z.len();
-    let mut j = DMatrix::zeros(eqs.len(), n);
-    let mut by_fd = vec![true; n];
     if !fd
         && p.ctx.jacobian == crate::eom::JacobianMethod::Exact
-        && let Some((cols, kinked)) = p.jacobian_exact_kinked(ws, z)
+        && let Some(cols) = p.jacobian_exact(ws, z)
     {
-        let exact = DMatrix::from_fn(eqs.len(), n, |r, k| cols[k][eqs[r]] * sc[eqs[r]]);
-        if exact.iter().all(|v| v.is_finite()) {
-            j = exact;
-            by_fd = kinked;
+        let j = DMatrix::from_fn(eqs.len(), n, |r, k| cols[k][eqs[r]] * sc[eqs[r]]);
+        if j.iter().all(|v| v.is_finite()) {
+            return Some(j);
         }
     }
+    let mut j = DMatrix::zeros(eqs.len(), n);
     let mut zp = z.to_vec();
-    for k in (0..n).filter(|&k| by_fd[k]) {
+    for k in 0..n {
         let (lo, hi) = p.bounds[k];
         let h = 1e-6 * (hi - lo).max(1e-3);
         zp[k] = z[k] + h;
@@ -107,12 +104,7 @@ const STALL_STEPS: usize = 2;
 /// See [`STALL_STEPS`].
 const STALL_REL: f64 = 1e-6;
 
-fn run(
-    p: &Problem,
-    ws: &mut crate::model::Workspace,
-    z0: Vec<f64>,
-    opt: &Options,
-) -> Run {
+fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Options) -> Run {
     let eqs = p.equations();
     let sc = p.scales();
     let mut z = z0;
@@ -298,6 +290,17 @@ fn finish(
     let z = run.z;
     let eqs = p.equations();
     let sc = p.scales();
+    // the condition number first: with differences it evaluates the model at perturbed
+    // points, and the surfaces below are read from the workspace's last evaluation, which
+    // must be the one at z
+    let cond = jacobian(p, ws, &z, &eqs, &sc, false)
+        .map(|j| {
+            let s = j.singular_values();
+            let max = s.max();
+            let min = s.min();
+            if min > 0.0 { max / min } else { f64::INFINITY }
+        })
+        .unwrap_or(f64::NAN);
     let (r, xd, ev) = p.residuals_si(ws, &z);
     let (x, c) = p.assemble(&z);
     let residuals = eqs
@@ -325,14 +328,6 @@ fn finish(
             }
         })
         .collect();
-    let cond = jacobian(p, ws, &z, &eqs, &sc, false)
-        .map(|j| {
-            let s = j.singular_values();
-            let max = s.max();
-            let min = s.min();
-            if min > 0.0 { max / min } else { f64::INFINITY }
-        })
-        .unwrap_or(f64::NAN);
     // A converged trim stays converged whatever the conditioning (the residuals are met; the
     // condition number is reported). A failed one with a singular Jacobian says so: some
     // unknown has no effect on any equation.
