@@ -703,6 +703,20 @@ impl<'a> Problem<'a> {
         ws: &mut crate::model::Workspace,
         z: &[f64],
     ) -> Option<Vec<[f64; 9]>> {
+        self.jacobian_exact_kinked(ws, z).map(|(cols, _)| cols)
+    }
+
+    /// [`Problem::jacobian_exact`] and, per unknown, whether its column moves a
+    /// [`crate::dual::lane`] along which the model met a kink exactly at `z`
+    /// ([`eom::Jacobian::kinked`]): there the exact column is the mean of the one-sided
+    /// derivatives (on a control's clip, half the slope inside; through a chain of
+    /// clips less), and the solver takes that column by central differences instead.
+    pub fn jacobian_exact_kinked(
+        &self,
+        ws: &mut crate::model::Workspace,
+        z: &[f64],
+    ) -> Option<(Vec<[f64; 9]>, Vec<bool>)> {
+        use crate::dual::lane;
         type Dz = crate::dual::Dual<9>;
         if z.len() > 9 {
             return None;
@@ -715,6 +729,14 @@ impl<'a> Problem<'a> {
         let hdot = j.f0[idx::H];
         let m = self.ctx.body.mass;
         let mut cols = Vec::with_capacity(z.len());
+        let mut kinked = Vec::with_capacity(z.len());
+        // the lane of each state (x, y have none)
+        let state_lane = |i: usize| match i {
+            idx::U..=idx::R => Some(lane::UVW + i - idx::U),
+            idx::PHI..=idx::PSI => Some(lane::EULER + i - idx::PHI),
+            idx::H => Some(lane::H),
+            _ => None,
+        };
         for (k, v) in self.vars.iter().enumerate() {
             let control = match v {
                 Var::Elevator => Some(0),
@@ -724,6 +746,15 @@ impl<'a> Problem<'a> {
                 _ => None,
             };
             let dx: [f64; eom::N_STATES] = std::array::from_fn(|i| xs[i].d[k]);
+            let mut lanes = control.map_or(0u32, |c| 1 << (lane::ELEVATOR + c));
+            for (i, d) in dx.iter().enumerate() {
+                if *d != 0.0
+                    && let Some(l) = state_lane(i)
+                {
+                    lanes |= 1 << l;
+                }
+            }
+            kinked.push(lanes & j.kinked != 0);
             let along = |row: &[f64; eom::N_STATES], du: &[f64; 4]| -> f64 {
                 let mut s: f64 = row.iter().zip(dx.iter()).map(|(a, b)| a * b).sum();
                 if let Some(c) = control {
@@ -754,7 +785,7 @@ impl<'a> Problem<'a> {
                 xdot[idx::PSI],
             ]);
         }
-        Some(cols)
+        Some((cols, kinked))
     }
 
     /// Scale factors that make the residuals dimensionless.

@@ -7,8 +7,9 @@
 //! ([`Problem::jacobian_exact`], dual numbers) unless the context asks for finite
 //! differences or the model gives no exact derivatives; then it is taken by central
 //! differences (`fd::central`). A run whose exact steps stop lowering the cost goes on
-//! with differences before it gives up (at a kink, such as a control on its clip, the
-//! exact Jacobian's mean of the one-sided slopes can hold the iteration there). Several starting points are tried when the
+//! with the columns through a kink by differences, then with every column by
+//! differences, before it gives up (at a kink, such as a control on its clip, the exact
+//! Jacobian's mean of the one-sided slopes can hold the iteration there). Several starting points are tried when the
 //! first does not converge (cold start only).
 
 use super::{Problem, RESIDUALS, Residual, TrimPoint, TrimStatus, TrimVariable};
@@ -51,30 +52,46 @@ fn scaled_residuals(
     v.iter().all(|x| x.is_finite()).then_some(v)
 }
 
-/// The scaled Jacobian at `z`: the exact one ([`Problem::jacobian_exact`]) unless `fd` is
-/// set, the context asks for differences or the model gives no exact derivatives; then
-/// central differences.
+/// How a run takes its Jacobian; a run whose steps stall moves to the next.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum JacMode {
+    /// Exact ([`Problem::jacobian_exact`]).
+    Exact,
+    /// Exact, with the columns through a kink at the point by central differences
+    /// ([`Problem::jacobian_exact_kinked`]).
+    ExactKinkedFd,
+    /// Central differences for every column.
+    Fd,
+}
+
+/// The scaled Jacobian at `z` in `mode` (central differences for every column when the
+/// model gives no exact derivatives).
 fn jacobian(
     p: &Problem,
     ws: &mut crate::model::Workspace,
     z: &[f64],
     eqs: &[usize],
     sc: &[f64; 9],
-    fd: bool,
+    mode: JacMode,
 ) -> Option<DMatrix<f64>> {
     let n = z.len();
-    if !fd
-        && p.ctx.jacobian == crate::eom::JacobianMethod::Exact
-        && let Some(cols) = p.jacobian_exact(ws, z)
+    let mut j = DMatrix::zeros(eqs.len(), n);
+    let mut by_fd = vec![true; n];
+    if mode != JacMode::Fd
+        && let Some((cols, kinked)) = p.jacobian_exact_kinked(ws, z)
     {
-        let j = DMatrix::from_fn(eqs.len(), n, |r, k| cols[k][eqs[r]] * sc[eqs[r]]);
-        if j.iter().all(|v| v.is_finite()) {
-            return Some(j);
+        let exact = DMatrix::from_fn(eqs.len(), n, |r, k| cols[k][eqs[r]] * sc[eqs[r]]);
+        if exact.iter().all(|v| v.is_finite()) {
+            j = exact;
+            by_fd = if mode == JacMode::ExactKinkedFd {
+                kinked
+            } else {
+                vec![false; n]
+            };
         }
     }
-    let mut j = DMatrix::zeros(eqs.len(), n);
     let mut zp = z.to_vec();
-    for k in 0..n {
+    for k in (0..n).filter(|&k| by_fd[k]) {
         let (lo, hi) = p.bounds[k];
         let h = 1e-6 * (hi - lo).max(1e-3);
         zp[k] = z[k] + h;
@@ -121,11 +138,17 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
     let mut lambda = 1e-3;
     let n = z.len();
     let mut stall = 0;
-    // central differences for every column once the exact Jacobian stops making progress:
-    // at a kink the exact columns are the mean of the one-sided slopes, which can point
-    // the iteration into a control limit that the differences' wider stencil does not
-    // (the Boeing314 at 6000 ft, 110 KCAS: throttle saturated with exact derivatives alone)
-    let mut fd = p.ctx.jacobian != crate::eom::JacobianMethod::Exact;
+    // when the exact Jacobian stops making progress, the columns through a kink by central
+    // differences, then every column: at a kink the exact columns are the mean of the
+    // one-sided slopes, which can hold the iteration on a control's clip (the c172x's
+    // throttle at 5000 ft, 185 ft/s) or point it into a control limit that the
+    // differences' wider stencil does not (the Boeing314 at 6000 ft, 110 KCAS). A run that
+    // converges with exact columns alone is what it was before these stages existed.
+    let mut mode = if p.ctx.jacobian == crate::eom::JacobianMethod::Exact {
+        JacMode::Exact
+    } else {
+        JacMode::Fd
+    };
     let mut it = 0;
     let mut finished = false;
     while it < opt.max_iterations {
@@ -133,7 +156,7 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
             break;
         }
         it += 1;
-        let Some(j) = jacobian(p, ws, &z, &eqs, &sc, fd) else {
+        let Some(j) = jacobian(p, ws, &z, &eqs, &sc, mode) else {
             return Run {
                 z,
                 iterations: it,
@@ -193,8 +216,12 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
             }
         }
         if !improved || stall >= STALL_STEPS {
-            if !fd {
-                fd = true;
+            if mode != JacMode::Fd {
+                mode = if mode == JacMode::Exact {
+                    JacMode::ExactKinkedFd
+                } else {
+                    JacMode::Fd
+                };
                 stall = 0;
                 lambda = 1e-3;
                 continue;
@@ -293,7 +320,7 @@ fn finish(
     // the condition number first: with differences it evaluates the model at perturbed
     // points, and the surfaces below are read from the workspace's last evaluation, which
     // must be the one at z
-    let cond = jacobian(p, ws, &z, &eqs, &sc, false)
+    let cond = jacobian(p, ws, &z, &eqs, &sc, JacMode::Exact)
         .map(|j| {
             let s = j.singular_values();
             let max = s.max();
