@@ -1019,7 +1019,7 @@ impl Compiled {
         let d1 = &a2 - &a1;
         let svd = d0.clone().svd(true, true);
         let smax = svd.singular_values.max();
-        if !(smax > 0.0) || svd.singular_values.min() <= 1e-10 * smax {
+        if smax.is_nan() || smax <= 0.0 || svd.singular_values.min() <= 1e-10 * smax {
             // a read acceleration that no lane moves (or two that move together): the
             // lanes do not determine M
             return None;
