@@ -17,7 +17,9 @@ turboprop at its torque limit (scripts/jsbsim_propeller_fixtures.py shows how fa
 How the matrix is made
 ----------------------
 The linearisation point is fq's trim, committed as tests/fixtures/jsbsim/held_linear/points/
-<aircraft>-<k>.json (fq-trim/2, made by the commands in POINTS_MADE_BY below). FGTrim's own
+<aircraft>-<k>.json (fq-trim/2, made by the commands in POINTS_MADE_BY below, run on
+the JSBSim root's aircraft/<aircraft>/<aircraft>.xml; their model.source is written relative
+to the JSBSim root, not as this machine's path). FGTrim's own
 trims of these aircraft are no equilibrium with steady engines (it trims with GetSteadyState's
 unsettled propeller: at the c310's 5000 ft, 200 ft/s trim the held engines leave u-dot at
 -3.2 ft/s² with the blade at its 27° stop), while fq's engines agree with JSBSim's held steady

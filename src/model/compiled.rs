@@ -946,17 +946,19 @@ impl Compiled {
                 [f[0].d, f[1].d, f[2].d, m[0].d, m[1].d, m[2].d]
             };
             let mut last = tangents(&ev);
-            // the accelerations' tangents fed to the passes so far (the first pass had 0)
-            let mut fed: Vec<[[f64; LANES]; 9]> = vec![[[0.0; LANES]; 9]];
-            for _ in 0..TANGENT_FIXED_POINT_PASSES {
+            // the first pass had the accelerations' tangent 0; the second, `first`
+            let zero = [[0.0; LANES]; 9];
+            let mut first = zero;
+            for pass in 0..TANGENT_FIXED_POINT_PASSES {
                 let g = self.accelerations(&ev, s, sc.earth_rate);
                 let mut x: [[f64; LANES]; 9] = std::array::from_fn(|i| g[i].d);
-                if fed.len() == 2
-                    && let Some(xs) = self.extrapolate_tangent(&fed[0], &fed[1], &x)
+                if pass == 0 {
+                    first = x;
+                } else if pass == 1
+                    && let Some(xs) = self.extrapolate_tangent(&zero, &first, &x)
                 {
                     x = xs;
                 }
-                fed.push(x);
                 acc = std::array::from_fn(|i| Tangent {
                     v: acc_f[i],
                     d: x[i],

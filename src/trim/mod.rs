@@ -732,7 +732,8 @@ impl<'a> Problem<'a> {
         let mut kinked = Vec::with_capacity(z.len());
         // the lane of each state (x, y have none)
         let state_lane = |i: usize| match i {
-            idx::U..=idx::R => Some(lane::UVW + i - idx::U),
+            idx::U..=idx::W => Some(lane::UVW + i - idx::U),
+            idx::P..=idx::R => Some(lane::PQR + i - idx::P),
             idx::PHI..=idx::PSI => Some(lane::EULER + i - idx::PHI),
             idx::H => Some(lane::H),
             _ => None,
@@ -808,8 +809,9 @@ impl<'a> Problem<'a> {
 /// Trim an aircraft: build the problem and solve it (cold: from the solver's starting
 /// guesses in turn).
 ///
-/// With the exact Jacobian (the default), each start switches to central differences for
-/// every column once the exact one stops making progress ([`solver`]): at a kink the
+/// With the exact Jacobian (the default), a start whose exact steps stall goes on with the
+/// kinked columns by central differences, then with every column by differences
+/// ([`solver`]): at a kink the
 /// exact Jacobian's mean of the one-sided slopes can steer the iteration into a control
 /// limit where the differences' wider stencil does not (the Boeing314 at 6000 ft,
 /// 110 KCAS: throttle saturated with exact derivatives, trimmed with differences).
