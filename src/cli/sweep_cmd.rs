@@ -457,6 +457,13 @@ fn run_sweep(r: &SweepRunArgs, raw_args: &[OsString]) -> crate::Result<i32> {
             files.push((format!("{prefix}{name}"), parts));
         }
         if std::env::var_os("FQ_SWEEP_TIMING").is_some() {
+            let st = crate::sweep::stage_time::seconds();
+            let parts: Vec<String> = crate::sweep::stage_time::NAMES
+                .iter()
+                .zip(st)
+                .map(|(n, s)| format!("{n} {s:.3}"))
+                .collect();
+            errln!("timing: thread time by stage, s: {}", parts.join(", "));
             errln!(
                 "timing: compute {:.3} s, track+grade {:.3} s, render {:.3} s",
                 t_compute.as_secs_f64(),

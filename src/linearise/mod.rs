@@ -381,7 +381,11 @@ pub fn linearise(ctx: &Context, trim: &TrimPoint, opt: &Options) -> crate::Resul
     };
     let (a_raw, a_err, b_raw, b_err, f_ad, f_bd, fcs_states) = match fcs {
         Some(c) => c,
-        None => rigid_columns(&mut ev, &x0, c0, &hx, &hu, s),
+        None => {
+            // the trim ended with this very evaluation (same model, state and controls)
+            let pre = trim.exact.as_ref().and_then(|j| j.model_at(ctx, &x0, c0));
+            rigid_columns(&mut ev, &x0, c0, &hx, &hu, s, pre)
+        }
     };
     let ns = FULL.len() + fcs_states.len();
 
@@ -507,7 +511,9 @@ fn lu_solve(lu: &nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>, rhs: &mut DMat
 }
 
 /// The rigid-body columns with every FCS filter at steady state: the exact Jacobian
-/// (the columns through a kink by the Richardson stencil) or finite differences.
+/// (the columns through a kink by the Richardson stencil) or finite differences. `pre`:
+/// the model's exact Jacobian at `x0`, `c0` if the trim already evaluated it
+/// ([`crate::trim::TrimPoint::exact`]); it is counted as an evaluation all the same.
 fn rigid_columns(
     ev: &mut Eval,
     x0: &StateVec,
@@ -515,10 +521,14 @@ fn rigid_columns(
     hx: &[f64; N_STATES],
     hu: &[f64; 7],
     s: f64,
+    pre: Option<&eom::Jacobian>,
 ) -> Columns {
     let ctx = ev.ctx;
     let exact = if ctx.jacobian == JacobianMethod::Exact {
-        eom::jacobian(ctx, &mut ev.ws, x0, c0)
+        match pre {
+            Some(j) => Some(j.clone()),
+            None => eom::jacobian(ctx, &mut ev.ws, x0, c0),
+        }
     } else {
         None
     };

@@ -313,11 +313,61 @@ fn base_point(g: &Grid, i: usize, j: usize) -> RawPoint {
     }
 }
 
+/// Thread time spent per stage of [`compute`] since the process started, summed over
+/// the sweep's threads (nanoseconds), for `FQ_SWEEP_TIMING=1` (`fq sweep` prints it):
+/// warm trims that converged, cold trims that converged, cold trims that did not
+/// (the untrimmable points: every start tried), warm trims that did not converge
+/// (then retried cold), linearisation, eigen-analysis and naming, static checks.
+pub mod stage_time {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    use std::time::Instant;
+
+    /// The stages, in the order of [`NAMES`].
+    pub const WARM: usize = 0;
+    /// See [`WARM`].
+    pub const COLD: usize = 1;
+    /// See [`WARM`].
+    pub const COLD_FAILED: usize = 2;
+    /// See [`WARM`].
+    pub const WARM_FAILED: usize = 3;
+    /// See [`WARM`].
+    pub const LINEARISE: usize = 4;
+    /// See [`WARM`].
+    pub const MODES: usize = 5;
+    /// See [`WARM`].
+    pub const STATICS: usize = 6;
+    /// The stages' names.
+    pub const NAMES: [&str; 7] = [
+        "trim warm",
+        "trim cold",
+        "trim cold, not trimmed",
+        "trim warm, not trimmed",
+        "linearise",
+        "modes",
+        "statics",
+    ];
+    static NS: [AtomicU64; 7] = [const { AtomicU64::new(0) }; 7];
+
+    /// Add the time since `t0` to stage `k`.
+    pub fn add(k: usize, t0: Instant) {
+        NS[k].fetch_add(t0.elapsed().as_nanos() as u64, Ordering::Relaxed);
+    }
+
+    /// Seconds per stage so far.
+    pub fn seconds() -> [f64; 7] {
+        std::array::from_fn(|k| NS[k].load(Ordering::Relaxed) as f64 * 1e-9)
+    }
+}
+
 /// Analyse one converged trim into the point.
 fn analyse_into(ctx: &Context, t: &TrimPoint, warm: bool, meta: &SweepMeta, p: &mut RawPoint) {
     let keep_matrices = meta.matrices;
     p.trim = Some(summary(t, warm));
-    let lin = match linearise::linearise(ctx, t, &linearise::Options::default()) {
+    let t0 = std::time::Instant::now();
+    let lin = linearise::linearise(ctx, t, &linearise::Options::default());
+    stage_time::add(stage_time::LINEARISE, t0);
+    let t0 = std::time::Instant::now();
+    let lin = match lin {
         Ok(l) => l,
         Err(e) => {
             p.status = "analysis_failed".into();
@@ -356,8 +406,11 @@ fn analyse_into(ctx: &Context, t: &TrimPoint, warm: bool, meta: &SweepMeta, p: &
             return;
         }
     }
+    stage_time::add(stage_time::MODES, t0);
+    let t0 = std::time::Instant::now();
     p.status = "converged".into();
     p.statics = Some(stability::static_stability(ctx, t));
+    stage_time::add(stage_time::STATICS, t0);
     p.linearisation_error = Some(lin.max_relative_error);
     if keep_matrices {
         p.linear_models = serde_json::to_value(&lin).ok();
@@ -396,13 +449,35 @@ fn compute_row(
         let mut spec = base.clone();
         spec.altitude = g.altitude.values_si[i];
         spec.speed = g.speed_spec(j);
+        let t0 = std::time::Instant::now();
         let warm = last
             .as_ref()
-            .and_then(|l| trim::trim_from(ctx, spec.clone(), l).ok())
-            .filter(|t| t.converged());
+            .and_then(|l| trim::trim_from(ctx, spec.clone(), l).ok());
+        let warm = match warm {
+            Some(t) if t.converged() => {
+                stage_time::add(stage_time::WARM, t0);
+                Some(t)
+            }
+            Some(_) => {
+                stage_time::add(stage_time::WARM_FAILED, t0);
+                None
+            }
+            None => None,
+        };
+        let t0 = std::time::Instant::now();
         let attempt = match warm {
             Some(t) => Ok((t, true)),
-            None => trim::trim(ctx, spec).map(|t| (t, false)),
+            None => {
+                let t = trim::trim(ctx, spec).map(|t| (t, false));
+                let ok = matches!(&t, Ok((t, _)) if t.converged());
+                let stage = if ok {
+                    stage_time::COLD
+                } else {
+                    stage_time::COLD_FAILED
+                };
+                stage_time::add(stage, t0);
+                t
+            }
         };
         match attempt {
             Ok((t, warm)) if t.converged() => {

@@ -247,6 +247,101 @@ pub struct TrimPoint {
     pub surfaces: Vec<(String, f64)>,
     /// Scaled residual tolerance used.
     pub tolerance: f64,
+    /// The exact Jacobian at the solution (the evaluation that gave
+    /// [`TrimPoint::jacobian_condition`]), kept for the linearisation at this point and
+    /// for a neighbour's warm start; `None` when it was taken by differences.
+    #[serde(skip)]
+    pub exact: Option<std::sync::Arc<TrimJacobian>>,
+}
+
+/// The exact Jacobian a trim ends with ([`TrimPoint::exact`]).
+///
+/// The linearisation at the trim takes the model's Jacobian from here instead of
+/// evaluating it again ([`TrimJacobian::model_at`]: only for the same model, mass,
+/// gravity, state and controls, bit for bit, so the result is the same), and
+/// [`trim_from`] steps from a neighbour's solution with the neighbour's unknowns'
+/// columns (chord steps: any fixed matrix close enough converges, and the residuals
+/// decide).
+#[derive(Debug)]
+pub struct TrimJacobian {
+    /// The model's address (`&dyn FlightModel` data pointer).
+    model_id: usize,
+    /// Mass and inertia (bits).
+    body: [u64; 10],
+    gravity: eom::Gravity,
+    /// The state and controls it was computed at.
+    state: StateVec,
+    controls: Controls,
+    /// ∂ẋ/∂(x, u) of the model ([`eom::jacobian`]).
+    model: eom::Jacobian,
+    /// The unknowns' names, in order, and their SI residual columns
+    /// ([`Problem::jacobian_exact`]).
+    names: Vec<&'static str>,
+    cols: Vec<[f64; 9]>,
+}
+
+fn model_id(ctx: &Context) -> usize {
+    ctx.model as *const dyn crate::model::FlightModel as *const () as usize
+}
+
+fn body_bits(ctx: &Context) -> [u64; 10] {
+    let b = &ctx.body;
+    let mut out = [0u64; 10];
+    out[0] = b.mass.to_bits();
+    for (o, v) in out[1..].iter_mut().zip(b.inertia.iter()) {
+        *o = v.to_bits();
+    }
+    out
+}
+
+impl TrimJacobian {
+    /// The Jacobian of `p` at its solution: the model's at state `state` and controls
+    /// `controls`, and the unknowns' columns.
+    pub(crate) fn new(
+        p: &Problem,
+        state: StateVec,
+        controls: Controls,
+        model: eom::Jacobian,
+        cols: Vec<[f64; 9]>,
+    ) -> TrimJacobian {
+        TrimJacobian {
+            model_id: model_id(p.ctx),
+            body: body_bits(p.ctx),
+            gravity: p.ctx.gravity,
+            state,
+            controls,
+            model,
+            names: p.vars.iter().map(|v| v.name_unit().0).collect(),
+            cols,
+        }
+    }
+
+    /// The model's Jacobian, if it was computed with this context's model, mass and
+    /// gravity at exactly this state and these controls.
+    pub fn model_at(&self, ctx: &Context, x: &StateVec, c: &Controls) -> Option<&eom::Jacobian> {
+        let same_state = self
+            .state
+            .iter()
+            .zip(x.iter())
+            .all(|(a, b)| a.to_bits() == b.to_bits());
+        (self.model_id == model_id(ctx)
+            && self.body == body_bits(ctx)
+            && self.gravity == ctx.gravity
+            && same_state
+            && self.controls == *c)
+            .then_some(&self.model)
+    }
+
+    /// The unknowns' SI residual columns, if `p` has the same unknowns in the same order.
+    fn columns_for(&self, p: &Problem) -> Option<&[[f64; 9]]> {
+        (self.names.len() == p.vars.len()
+            && self
+                .names
+                .iter()
+                .zip(&p.vars)
+                .all(|(n, v)| *n == v.name_unit().0))
+        .then_some(self.cols.as_slice())
+    }
 }
 
 /// A steady glide's figures (a trim with no engine running).
@@ -716,6 +811,17 @@ impl<'a> Problem<'a> {
         ws: &mut crate::model::Workspace,
         z: &[f64],
     ) -> Option<(Vec<[f64; 9]>, Vec<bool>)> {
+        self.jacobian_exact_parts(ws, z)
+            .map(|(cols, kinked, _)| (cols, kinked))
+    }
+
+    /// [`Problem::jacobian_exact_kinked`] and the model's Jacobian it was chained from
+    /// (at the state and controls of [`Problem::assemble`]).
+    pub(crate) fn jacobian_exact_parts(
+        &self,
+        ws: &mut crate::model::Workspace,
+        z: &[f64],
+    ) -> Option<(Vec<[f64; 9]>, Vec<bool>, eom::Jacobian)> {
         use crate::dual::lane;
         type Dz = crate::dual::Dual<9>;
         if z.len() > 9 {
@@ -786,7 +892,7 @@ impl<'a> Problem<'a> {
                 xdot[idx::PSI],
             ]);
         }
-        Some((cols, kinked))
+        Some((cols, kinked, j))
     }
 
     /// Scale factors that make the residuals dimensionless.
@@ -836,9 +942,11 @@ pub fn trim_from(ctx: &Context, spec: TrimSpec, start: &TrimPoint) -> crate::Res
                 .unwrap_or(0.0)
         })
         .collect();
-    Ok(solver::solve(
+    let chord = start.exact.as_ref().and_then(|j| j.columns_for(&problem));
+    Ok(solver::solve_from(
         &problem,
         &solver::Options::default(),
-        Some(z0),
+        z0,
+        chord,
     ))
 }

@@ -106,6 +106,52 @@ fn jacobian(
     Some(j)
 }
 
+/// Whether unknown `k` at `zk` lies on a bound of its box (as the active set tests it).
+fn on_bound(p: &Problem, k: usize, zk: f64) -> bool {
+    let (lo, hi) = p.bounds[k];
+    let tol = 1e-12 * (hi - lo);
+    zk <= lo + tol || zk >= hi - tol
+}
+
+/// The columns of the unknowns lying on a bound of their box, replaced by a one-sided
+/// difference into the box (`r` = the scaled residuals at `z`); `false` if an evaluation
+/// is not finite.
+///
+/// On the bound only the derivative towards the inside of the box matters, and the
+/// model often clips there too (a throttle command on 1 meets the FCS's clip at 1): the
+/// exact derivative is then the clipped branch's, zero, or the mean of the two sides,
+/// half the slope inside, and a Newton step that trusts it stays on the bound (the
+/// c172x at 5000 ft, 185 ft/s from its first guess: the throttle column was zero at
+/// 1). A run that never reaches a bound is unchanged.
+fn inward_columns(
+    p: &Problem,
+    ws: &mut crate::model::Workspace,
+    z: &[f64],
+    r: &DVector<f64>,
+    eqs: &[usize],
+    sc: &[f64; 9],
+    j: &mut DMatrix<f64>,
+) -> bool {
+    let mut zp = z.to_vec();
+    for k in 0..z.len() {
+        if !on_bound(p, k, z[k]) {
+            continue;
+        }
+        let (lo, hi) = p.bounds[k];
+        let mid = 0.5 * (lo + hi);
+        let h = 1e-4 * (hi - lo).max(1e-3) * if z[k] > mid { -1.0 } else { 1.0 };
+        zp[k] = z[k] + h;
+        let Some(rp) = scaled_residuals(p, ws, &zp, eqs, sc) else {
+            return false;
+        };
+        zp[k] = z[k];
+        for (row, (&fp, &f0)) in rp.iter().zip(r.iter()).enumerate() {
+            j[(row, k)] = (fp - f0) / h;
+        }
+    }
+    true
+}
+
 fn project(p: &Problem, z: &mut [f64]) {
     for (k, zk) in z.iter_mut().enumerate() {
         let (lo, hi) = p.bounds[k];
@@ -156,7 +202,7 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
             break;
         }
         it += 1;
-        let Some(j) = jacobian(p, ws, &z, &eqs, &sc, mode) else {
+        let Some(mut j) = jacobian(p, ws, &z, &eqs, &sc, mode) else {
             return Run {
                 z,
                 iterations: it,
@@ -164,6 +210,14 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
                 cost,
             };
         };
+        if mode != JacMode::Fd && !inward_columns(p, ws, &z, &r, &eqs, &sc, &mut j) {
+            return Run {
+                z,
+                iterations: it,
+                status: TrimStatus::NonFinite,
+                cost,
+            };
+        }
         // the active set: an unknown on a bound whose descent direction leaves the box is
         // held on it for this step (else the projected step of the others is computed as
         // if it moved, and the iteration creeps along the bound)
@@ -222,7 +276,10 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
                 } else {
                     JacMode::Fd
                 };
-                stall = 0;
+                // the new stage's first step must make progress: at a saturated end (the
+                // common untrimmable point) each stage is then confirmed by one step, not
+                // by STALL_STEPS of them
+                stall = STALL_STEPS - 1;
                 lambda = 1e-3;
                 continue;
             }
@@ -257,6 +314,93 @@ fn saturation(p: &Problem, z: &[f64]) -> Option<TrimStatus> {
         .map(|k| p.vars[k].name_unit().0.to_string())
         .collect();
     (!vars.is_empty()).then_some(TrimStatus::Saturated { variables: vars })
+}
+
+/// Chord steps to the trim from a neighbour's solution `z0` with the neighbour's exact
+/// Jacobian `cols` (SI residual columns per unknown, [`Problem::jacobian_exact`]): each step
+/// solves with that fixed matrix and costs one plain evaluation, against a dual-number
+/// evaluation for a Newton step. Near a neighbour the iteration contracts by about the
+/// relative change of the Jacobian a step (the box wing's sweep, 1.4 m/s apart: 1e-2).
+/// `None` (the caller then runs Levenberg–Marquardt from `z0`) unless every residual
+/// meets the tolerance with every unknown inside its box; each step must at least
+/// halve the largest residual ([`CHORD_RATE`]), for at most [`CHORD_STEPS`] steps.
+fn chord(
+    p: &Problem,
+    ws: &mut crate::model::Workspace,
+    z0: &[f64],
+    cols: &[[f64; 9]],
+    opt: &Options,
+) -> Option<Run> {
+    let eqs = p.equations();
+    let sc = p.scales();
+    let n = z0.len();
+    if eqs.len() != n || cols.len() != n {
+        return None;
+    }
+    let j = DMatrix::from_fn(n, n, |r, k| cols[k][eqs[r]] * sc[eqs[r]]);
+    if !j.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let lu = j.lu();
+    let inside = |z: &[f64]| {
+        (0..n).all(|k| !at_bound(p, k, z[k]) && z[k] >= p.bounds[k].0 && z[k] <= p.bounds[k].1)
+    };
+    let mut z = z0.to_vec();
+    if !inside(&z) {
+        return None;
+    }
+    let mut r = scaled_residuals(p, ws, &z, &eqs, &sc)?;
+    let mut it = 0;
+    // on to well below the tolerance, as a Newton run's last quadratic step goes
+    while r.amax() >= CHORD_MARGIN * opt.tolerance && it < CHORD_STEPS {
+        let step = lu.solve(&(-&r))?;
+        let zn: Vec<f64> = z.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
+        if !inside(&zn) {
+            return None;
+        }
+        let rn = scaled_residuals(p, ws, &zn, &eqs, &sc)?;
+        if rn.amax() > CHORD_RATE * r.amax() {
+            // no longer contracting: rounding, or too far from the neighbour
+            break;
+        }
+        z = zn;
+        r = rn;
+        it += 1;
+    }
+    (r.amax() < opt.tolerance).then(|| Run {
+        z,
+        iterations: it,
+        status: TrimStatus::Converged,
+        cost: r.norm_squared(),
+    })
+}
+
+/// At most this many chord steps ([`chord`]).
+const CHORD_STEPS: usize = 12;
+/// Each chord step must bring the largest scaled residual to at most this fraction.
+const CHORD_RATE: f64 = 0.5;
+/// Chord steps go on to this fraction of the tolerance (or until they stop contracting).
+const CHORD_MARGIN: f64 = 1e-3;
+
+/// Solve a trim problem from a neighbour's solution `z0` (warm): chord steps with the
+/// neighbour's exact Jacobian `chord` when given ([`chord`]), else (or when they do not
+/// converge) one Levenberg–Marquardt run from `z0`.
+pub fn solve_from(
+    p: &Problem,
+    opt: &Options,
+    z0: Vec<f64>,
+    chord_cols: Option<&[[f64; 9]]>,
+) -> TrimPoint {
+    if let Some(cols) = chord_cols
+        && p.ctx.jacobian == crate::eom::JacobianMethod::Exact
+    {
+        let mut ws = p.ctx.model.workspace();
+        if let Some(run) = chord(p, &mut ws, &z0, cols, opt) {
+            let it = run.iterations;
+            return finish(p, &mut ws, run, it, opt);
+        }
+    }
+    solve(p, opt, Some(z0))
 }
 
 /// Solve a trim problem from `start` (warm) or from a set of automatic guesses (cold).
@@ -320,7 +464,27 @@ fn finish(
     // the condition number first: with differences it evaluates the model at perturbed
     // points, and the surfaces below are read from the workspace's last evaluation, which
     // must be the one at z
-    let cond = jacobian(p, ws, &z, &eqs, &sc, JacMode::Exact)
+    let mut exact = None;
+    let parts = (p.ctx.jacobian == crate::eom::JacobianMethod::Exact)
+        .then(|| p.jacobian_exact_parts(ws, &z))
+        .flatten()
+        .map(|(cols, _, model)| {
+            // what `jacobian` computes in `JacMode::Exact`, keeping the parts
+            let j = DMatrix::from_fn(eqs.len(), z.len(), |r, k| cols[k][eqs[r]] * sc[eqs[r]]);
+            (j, cols, model)
+        })
+        .filter(|(j, _, _)| j.iter().all(|v| v.is_finite()));
+    let cond = match parts {
+        Some((j, cols, model)) => {
+            let (x, c) = p.assemble(&z);
+            exact = Some(std::sync::Arc::new(super::TrimJacobian::new(
+                p, x, c, model, cols,
+            )));
+            Some(j)
+        }
+        None => jacobian(p, ws, &z, &eqs, &sc, JacMode::Exact),
+    };
+    let cond = cond
         .map(|j| {
             let s = j.singular_values();
             let max = s.max();
@@ -393,5 +557,6 @@ fn finish(
         load_factor: -ev.force()[2] / (p.ctx.body.mass * g),
         surfaces,
         tolerance: opt.tolerance,
+        exact,
     }
 }
