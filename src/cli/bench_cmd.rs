@@ -96,6 +96,13 @@ pub fn run(a: &BenchArgs) -> crate::Result<i32> {
     let (trim_warm, _) = time_it(r, m, || {
         black_box(crate::trim::trim_from(&ctx, spec.clone(), &t).ok());
     });
+    // a sweep's warm start: from the trim 1 % slower (true airspeed), as a sweep's next
+    // speed starts from the last (the box-wing sweep's grid is 1.4 m/s, 0.6 to 1.4 %)
+    let mut spec_next = spec.clone();
+    spec_next.speed = crate::units::SpeedSpec::Tas(spec.true_airspeed() * 1.01);
+    let (trim_neighbour, _) = time_it(r, m, || {
+        black_box(crate::trim::trim_from(&ctx, spec_next.clone(), &t).ok());
+    });
     let (linearise, _) = time_it(r, m, || {
         black_box(crate::linearise::linearise(&ctx, &t, &Default::default()).ok());
     });
@@ -141,6 +148,7 @@ pub fn run(a: &BenchArgs) -> crate::Result<i32> {
             "evaluate": eval,
             "trim_cold": trim_cold,
             "trim_warm": trim_warm,
+            "trim_neighbour": trim_neighbour,
             "linearise": linearise,
             "modes": modes_s,
             "criteria": crit,

@@ -234,7 +234,8 @@ pub struct Linearisation {
     /// nonlinear model at constant speed with the controls fixed (MIL-F-8785C §3.2.2.1.1's
     /// "steady-state normal acceleration change per unit change in angle of attack").
     pub n_alpha_g_per_rad: f64,
-    /// Model evaluations used.
+    /// Model evaluations the matrices are built from (a dual-number evaluation counts
+    /// one; the trim's last one counts when the linearisation reuses it).
     pub evaluations: usize,
 }
 

@@ -926,8 +926,12 @@ pub fn trim(ctx: &Context, spec: TrimSpec) -> crate::Result<TrimPoint> {
     Ok(solver::solve(&problem, &solver::Options::default(), None))
 }
 
-/// Trim from a neighbour's solution (warm start, for sweeps and uncertainty samples): one
-/// solve from that start (its callers retry a failed warm start cold with [`trim`]).
+/// Trim from a neighbour's solution (warm start, for sweeps and uncertainty samples).
+/// When the neighbour kept its exact Jacobian ([`TrimPoint::exact`]) and has the same
+/// unknowns, chord steps with it first (one plain evaluation a step, on to 1e-3 of the
+/// tolerance); if they do not converge inside the bounds, one Levenberg–Marquardt run
+/// from the neighbour's solution. Its callers retry a failed warm start cold with
+/// [`trim`].
 pub fn trim_from(ctx: &Context, spec: TrimSpec, start: &TrimPoint) -> crate::Result<TrimPoint> {
     let problem = Problem::new(ctx, spec.clone())?;
     let z0: Vec<f64> = problem
