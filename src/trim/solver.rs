@@ -70,18 +70,20 @@ enum JacMode {
 }
 
 /// The scaled Jacobian at `z` in `mode` (central differences for every column when the
-/// model gives no exact derivatives).
-fn jacobian(
+/// model gives no exact derivatives), and per unknown whether its exact column met a
+/// kink at `z` (all false when no column is exact).
+fn jacobian_kinked(
     p: &Problem,
     ws: &mut crate::model::Workspace,
     z: &[f64],
     eqs: &[usize],
     sc: &[f64; 9],
     mode: JacMode,
-) -> Option<DMatrix<f64>> {
+) -> Option<(DMatrix<f64>, Vec<bool>)> {
     let n = z.len();
     let mut j = DMatrix::zeros(eqs.len(), n);
     let mut by_fd = vec![true; n];
+    let mut kinks = vec![false; n];
     if mode != JacMode::Fd
         && let Some((cols, kinked)) = p.jacobian_exact_kinked(ws, z)
     {
@@ -89,10 +91,11 @@ fn jacobian(
         if exact.iter().all(|v| v.is_finite()) {
             j = exact;
             by_fd = if mode == JacMode::ExactKinkedFd {
-                kinked
+                kinked.clone()
             } else {
                 vec![false; n]
             };
+            kinks = kinked;
         }
     }
     let mut zp = z.to_vec();
@@ -108,7 +111,19 @@ fn jacobian(
             j[(r, k)] = crate::fd::central(fp, fm, h);
         }
     }
-    Some(j)
+    Some((j, kinks))
+}
+
+/// [`jacobian_kinked`]'s matrix.
+fn jacobian(
+    p: &Problem,
+    ws: &mut crate::model::Workspace,
+    z: &[f64],
+    eqs: &[usize],
+    sc: &[f64; 9],
+    mode: JacMode,
+) -> Option<DMatrix<f64>> {
+    jacobian_kinked(p, ws, z, eqs, sc, mode).map(|(j, _)| j)
 }
 
 /// Whether unknown `k` at `zk` lies on a bound of its box (as the active set tests it).
@@ -118,16 +133,19 @@ fn on_bound(p: &Problem, k: usize, zk: f64) -> bool {
     zk <= lo + tol || zk >= hi - tol
 }
 
-/// The columns of the unknowns lying on a bound of their box, replaced by a one-sided
-/// difference into the box (`r` = the scaled residuals at `z`); `false` if an evaluation
-/// is not finite.
+/// The columns of the unknowns lying on a bound of their box whose exact column is zero
+/// or met a kink (`kinked`), replaced by a one-sided difference into the box (`r` = the
+/// scaled residuals at `z`); `false` if an evaluation is not finite.
 ///
 /// On the bound only the derivative towards the inside of the box matters, and the
 /// model often clips there too (a throttle command on 1 meets the FCS's clip at 1): the
 /// exact derivative is then the clipped branch's, zero, or the mean of the two sides,
 /// half the slope inside, and a Newton step that trusts it stays on the bound (the
 /// c172x at 5000 ft, 185 ft/s from its first guess: the throttle column was zero at
-/// 1). A run that never reaches a bound is unchanged.
+/// 1). A smooth nonzero column is the inside slope already and is kept (an untrimmable
+/// point's end holds three unknowns on their bounds: a difference each would be a
+/// third more evaluations). A run that never reaches a bound is unchanged.
+#[allow(clippy::too_many_arguments)]
 fn inward_columns(
     p: &Problem,
     ws: &mut crate::model::Workspace,
@@ -135,11 +153,14 @@ fn inward_columns(
     r: &DVector<f64>,
     eqs: &[usize],
     sc: &[f64; 9],
+    kinked: &[bool],
     j: &mut DMatrix<f64>,
 ) -> bool {
     let mut zp = z.to_vec();
     for k in 0..z.len() {
-        if !on_bound(p, k, z[k]) {
+        let suspect =
+            kinked.get(k).copied().unwrap_or(true) || j.column(k).iter().all(|v| *v == 0.0);
+        if !on_bound(p, k, z[k]) || !suspect {
             continue;
         }
         let (lo, hi) = p.bounds[k];
@@ -207,7 +228,7 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
             break;
         }
         it += 1;
-        let Some(mut j) = jacobian(p, ws, &z, &eqs, &sc, mode) else {
+        let Some((mut j, kinked)) = jacobian_kinked(p, ws, &z, &eqs, &sc, mode) else {
             return Run {
                 z,
                 iterations: it,
@@ -215,7 +236,7 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
                 cost,
             };
         };
-        if mode != JacMode::Fd && !inward_columns(p, ws, &z, &r, &eqs, &sc, &mut j) {
+        if mode != JacMode::Fd && !inward_columns(p, ws, &z, &r, &eqs, &sc, &kinked, &mut j) {
             return Run {
                 z,
                 iterations: it,
@@ -604,7 +625,19 @@ mod tests {
         let exact = jacobian(&p, &mut ws, &z, &eqs, &sc, JacMode::Exact).unwrap();
         let r = scaled_residuals(&p, &mut ws, &z, &eqs, &sc).unwrap();
         let mut inward = exact.clone();
-        assert!(inward_columns(&p, &mut ws, &z, &r, &eqs, &sc, &mut inward));
+        // as if its column met a kink (a clip at the bound)
+        let mut kinked = vec![false; z.len()];
+        kinked[k] = true;
+        assert!(inward_columns(
+            &p,
+            &mut ws,
+            &z,
+            &r,
+            &eqs,
+            &sc,
+            &kinked,
+            &mut inward
+        ));
         // the slope well inside, by a central difference at 1 - 1e-3
         let mut zi = z.clone();
         let h = 1e-6;
