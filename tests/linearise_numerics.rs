@@ -174,3 +174,49 @@ fn gust_columns_mirror_the_velocity_columns() {
         );
     }
 }
+
+/// A gust column through a kink is derived from its velocity's state column (issue 15:
+/// `gust_from_state` in `src/linearise/mod.rs`, four evaluations fewer per kinked
+/// velocity lane) instead of its own Richardson stencil. The `--jacobian fd` path still
+/// takes every gust column by its own stencil, with the same steps: the two agree to
+/// rounding. Measured: 1.1e-16 of the column's largest entry on the global5000 at
+/// 41 000 ft, M 0.80 (its u, v and w lanes meet a kink there: 40 -> 28 evaluations) and 0
+/// on the 737 at 30 000 ft, M 0.78 (v: 22 -> 18; its u and w gust columns are exact and
+/// differ from the stencil by its truncation, 2e-11, so they are not compared). The
+/// kinked lanes and evaluation counts were read with `fq bench` and a debug print.
+const GUST_FROM_STATE: f64 = 1e-15;
+
+#[test]
+fn gust_columns_through_a_kink_match_their_own_stencil() {
+    let Some(root) =
+        common::jsbsim_root_or_skip("gust_columns_through_a_kink_match_their_own_stencil")
+    else {
+        return;
+    };
+    let all: &[&str] = &["u_gust", "v_gust", "w_gust"];
+    for (name, alt_ft, mach, gusts) in [
+        ("global5000", 41_000.0, 0.80, all),
+        ("737", 30_000.0, 0.78, &["v_gust"][..]),
+    ] {
+        let ac = Aircraft::load(&root.join(format!("aircraft/{name}/{name}.xml"))).unwrap();
+        let ctx = Context::new(&ac).unwrap();
+        let t = trim(&ctx, TrimSpec::level(alt_ft * FT, SpeedSpec::Mach(mach))).unwrap();
+        let exact = linearise(&ctx, &t, &Options::default()).unwrap();
+        let mut ctx_fd = Context::new(&ac).unwrap();
+        ctx_fd.jacobian = fq::eom::JacobianMethod::FiniteDifference;
+        let fd = linearise(&ctx_fd, &t, &Options::default()).unwrap();
+        let (be, bf) = (&exact.full.b, &fd.full.b);
+        let mut worst: f64 = 0.0;
+        for &g in gusts {
+            let c = exact.full.inputs.iter().position(|s| s.name == g).unwrap();
+            let scale = bf.column(c).amax().max(1e-300);
+            for r in 0..be.nrows() {
+                worst = worst.max((be[(r, c)] - bf[(r, c)]).abs() / scale);
+            }
+        }
+        assert!(
+            worst <= GUST_FROM_STATE,
+            "{name}: gust columns differ by {worst:e} of their scale"
+        );
+    }
+}

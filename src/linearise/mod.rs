@@ -538,9 +538,17 @@ fn rigid_columns(
             ev.count += 1;
             let (mut a, mut ae, mut b, mut be, mut fa, mut fb) = exact_columns(&j);
             if j.kinked != 0 {
-                // the columns through a kink at the point by the Richardson stencil
+                // the columns through a kink at the point by the Richardson stencil; a gust
+                // column whose velocity's state column is taken too follows from it
+                // (`gust_from_state`) without evaluations of its own
                 let f0 = ev.f(x0, c0, &[0.0; 7], 0.0, 0.0);
-                for (kind, k, col) in kinked_columns(j.kinked) {
+                let cols = kinked_columns(j.kinked);
+                let has_state =
+                    |i: usize| cols.iter().any(|&(kd, k, _)| kd == 0 && k == idx::U + i);
+                for &(kind, k, col) in &cols {
+                    if kind == 1 && (4..7).contains(&k) && has_state(k - 4) {
+                        continue;
+                    }
                     let h = match kind {
                         0 => hx[k] * s,
                         1 => hu[k] * s,
@@ -559,6 +567,20 @@ fn rigid_columns(
                         2 => fa = c,
                         _ => fb = c,
                     }
+                }
+                for i in (0..3).filter(|&i| has_state(i)) {
+                    if !cols.iter().any(|&(kd, k, _)| kd == 1 && k == 4 + i) {
+                        continue;
+                    }
+                    let sc = FULL.iter().position(|&q| q == idx::U + i).unwrap_or(0);
+                    let (c, e) = gust_from_state(
+                        &j,
+                        i,
+                        &a.column(sc).into_owned(),
+                        &ae.column(sc).into_owned(),
+                    );
+                    b.set_column(4 + i, &c);
+                    be.set_column(4 + i, &e);
                 }
             }
             (a, ae, b, be, fa, fb)
@@ -941,6 +963,36 @@ fn fd_column(
 /// finite-difference cross-check in `tests/jacobian.rs` finds agreement to 1e-12 of
 /// max|A| where the Richardson stencil is exact, and within its estimate elsewhere).
 pub const EXACT_ROUNDING: f64 = 64.0 * f64::EPSILON;
+
+/// The gust column of body velocity component `i` (u, v, w) from that velocity's state
+/// column `a_col` (and its error estimate `a_err`), taken by differences through a kink.
+///
+/// The model sees only the air-relative velocity, x − gust ([`eom::air_state`]), and the
+/// rigid-body equations the inertial one, so ∂ẋ/∂gustᵢ = −(∂ẋ/∂xᵢ − kᵢ), where kᵢ is the
+/// kinematic part of ∂ẋ/∂xᵢ (Coriolis terms, position and altitude rates: linear in the
+/// velocity). kᵢ = ∂ẋ/∂xᵢ + ∂ẋ/∂gustᵢ of the exact Jacobian `j`, in which the
+/// aerodynamic parts cancel, whatever they are at the kink. The same perturbation of the
+/// air-relative velocity would give the direct difference to rounding: 4 evaluations
+/// fewer per kinked velocity lane.
+fn gust_from_state(
+    j: &eom::Jacobian,
+    i: usize,
+    a_col: &DVector<f64>,
+    a_err: &DVector<f64>,
+) -> (DVector<f64>, DVector<f64>) {
+    let n = a_col.len();
+    // the kinematic rows (φ̇, θ̇, ψ̇, ḣ) see no force or moment: the air-relative velocity
+    // does not reach them, and they are zero, as a direct difference gives them, not the
+    // rounding the subtraction leaves
+    let reached = |r: usize| FULL[r] < idx::PHI;
+    let col = DVector::from_fn(n, |r, _| {
+        let q = FULL[r];
+        let kin = j.dx[q][idx::U + i] + j.dgust[q][i];
+        if reached(r) { -(a_col[r] - kin) } else { 0.0 }
+    });
+    let err = DVector::from_fn(n, |r, _| if reached(r) { a_err[r] } else { 0.0 });
+    (col, err)
+}
 
 /// A, B and the α̇, β̇ columns from the exact Jacobian, with the rounding bound
 /// [`EXACT_ROUNDING`]·|element| as the error estimate.
