@@ -412,8 +412,9 @@ const CHORD_RATE: f64 = 0.5;
 const CHORD_MARGIN: f64 = 1e-3;
 
 /// Solve a trim problem from a neighbour's solution `z0` (warm): chord steps with the
-/// neighbour's exact Jacobian `chord` when given ([`chord`]), else (or when they do not
-/// converge) one Levenberg–Marquardt run from `z0`.
+/// neighbour's exact Jacobian `chord_cols` when given (each step one plain evaluation,
+/// on to 1e-3 of the tolerance), else (or when they do not converge) one
+/// Levenberg–Marquardt run from `z0`.
 pub fn solve_from(
     p: &Problem,
     opt: &Options,
