@@ -51,6 +51,12 @@ fn bench(c: &mut Criterion) {
         c.bench_function(&format!("trim_warm/{name}"), |b| {
             b.iter(|| black_box(fq::trim::trim_from(&ctx, spec.clone(), &t).unwrap()))
         });
+        // a sweep's next point: 1 % faster, from this trim (chord steps with its Jacobian)
+        let mut next = spec.clone();
+        next.speed = SpeedSpec::Tas(spec.true_airspeed() * 1.01);
+        c.bench_function(&format!("trim_neighbour/{name}"), |b| {
+            b.iter(|| black_box(fq::trim::trim_from(&ctx, next.clone(), &t).unwrap()))
+        });
         c.bench_function(&format!("linearise/{name}"), |b| {
             b.iter(|| black_box(fq::linearise::linearise(&ctx, &t, &Default::default()).unwrap()))
         });
