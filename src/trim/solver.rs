@@ -349,7 +349,8 @@ fn saturation(p: &Problem, z: &[f64]) -> Option<TrimStatus> {
 /// Jacobian `cols` (SI residual columns per unknown, [`Problem::jacobian_exact`]): each step
 /// solves with that fixed matrix and costs one plain evaluation, against a dual-number
 /// evaluation for a Newton step. Near a neighbour the iteration contracts by about the
-/// relative change of the Jacobian a step (the box wing's sweep, 1.4 m/s apart: 1e-2).
+/// relative change of the Jacobian a step (the box wing's sweep, 1.4 m/s apart: 6 to 8
+/// steps from its first residual to 1e-13, about 0.03 a step).
 /// `None` (the caller then runs Levenberg–Marquardt from `z0`) unless every residual
 /// meets the tolerance with every unknown inside its box; each step must at least
 /// halve the largest residual ([`CHORD_RATE`]), for at most [`CHORD_STEPS`] steps.
