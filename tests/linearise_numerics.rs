@@ -179,12 +179,14 @@ fn gust_columns_mirror_the_velocity_columns() {
 /// `gust_from_state` in `src/linearise/mod.rs`, four evaluations fewer per kinked
 /// velocity lane) instead of its own Richardson stencil. The `--jacobian fd` path still
 /// takes every gust column by its own stencil, with the same steps: the two agree to
-/// rounding. Measured: 1.1e-16 of the column's largest entry on the global5000 at
-/// 41 000 ft, M 0.80 (its u, v and w lanes meet a kink there: 40 -> 28 evaluations) and 0
-/// on the 737 at 30 000 ft, M 0.78 (v: 22 -> 18; its u and w gust columns are exact and
-/// differ from the stencil by its truncation, 2e-11, so they are not compared). The
-/// kinked lanes and evaluation counts were read with `fq bench` and a debug print.
-const GUST_FROM_STATE: f64 = 1e-15;
+/// rounding. Measured, of the column's largest entry: 1.7e-16 on the global5000 at
+/// 41 000 ft, M 0.80 (its u, v and w lanes meet a kink there: 40 -> 28 evaluations),
+/// 1.5e-16 on the f16 at 20 000 ft, M 0.70 (u, v, w: 30 -> 18) and 3e-30 on the 737 at
+/// 30 000 ft, M 0.78 (v: 22 -> 18; its u and w gust columns are exact and differ from the
+/// stencil by its truncation, 2e-11, so they are not compared). The kinked lanes were read
+/// with a debug print; the evaluation counts (`fq bench`) are pinned below, as the README
+/// gives them.
+const GUST_FROM_STATE: f64 = 5e-16;
 
 #[test]
 fn gust_columns_through_a_kink_match_their_own_stencil() {
@@ -194,9 +196,10 @@ fn gust_columns_through_a_kink_match_their_own_stencil() {
         return;
     };
     let all: &[&str] = &["u_gust", "v_gust", "w_gust"];
-    for (name, alt_ft, mach, gusts) in [
-        ("global5000", 41_000.0, 0.80, all),
-        ("737", 30_000.0, 0.78, &["v_gust"][..]),
+    for (name, alt_ft, mach, gusts, evaluations) in [
+        ("global5000", 41_000.0, 0.80, all, 28),
+        ("737", 30_000.0, 0.78, &["v_gust"][..], 18),
+        ("f16", 20_000.0, 0.70, all, 18),
     ] {
         let ac = Aircraft::load(&root.join(format!("aircraft/{name}/{name}.xml"))).unwrap();
         let ctx = Context::new(&ac).unwrap();
@@ -205,6 +208,7 @@ fn gust_columns_through_a_kink_match_their_own_stencil() {
         let mut ctx_fd = Context::new(&ac).unwrap();
         ctx_fd.jacobian = fq::eom::JacobianMethod::FiniteDifference;
         let fd = linearise(&ctx_fd, &t, &Options::default()).unwrap();
+        assert_eq!(exact.evaluations, evaluations, "{name}: evaluations");
         let (be, bf) = (&exact.full.b, &fd.full.b);
         let mut worst: f64 = 0.0;
         for &g in gusts {

@@ -543,10 +543,10 @@ fn rigid_columns(
                 // (`gust_from_state`) without evaluations of its own
                 let f0 = ev.f(x0, c0, &[0.0; 7], 0.0, 0.0);
                 let cols = kinked_columns(j.kinked);
-                let has_state =
-                    |i: usize| cols.iter().any(|&(kd, k, _)| kd == 0 && k == idx::U + i);
                 for &(kind, k, col) in &cols {
-                    if kind == 1 && (4..7).contains(&k) && has_state(k - 4) {
+                    if kind == 1 && k >= 4 {
+                        // a gust column: `kinked_columns` lists it with its velocity's
+                        // state column, from which it follows below
                         continue;
                     }
                     let h = match kind {
@@ -568,19 +568,18 @@ fn rigid_columns(
                         _ => fb = c,
                     }
                 }
-                for i in (0..3).filter(|&i| has_state(i)) {
-                    if !cols.iter().any(|&(kd, k, _)| kd == 1 && k == 4 + i) {
-                        continue;
+                for &(kind, k, col) in &cols {
+                    if kind == 0 && (idx::U..=idx::W).contains(&k) {
+                        let i = k - idx::U;
+                        let (c, e) = gust_from_state(
+                            &j,
+                            i,
+                            &a.column(col).into_owned(),
+                            &ae.column(col).into_owned(),
+                        );
+                        b.set_column(4 + i, &c);
+                        be.set_column(4 + i, &e);
                     }
-                    let sc = FULL.iter().position(|&q| q == idx::U + i).unwrap_or(0);
-                    let (c, e) = gust_from_state(
-                        &j,
-                        i,
-                        &a.column(sc).into_owned(),
-                        &ae.column(sc).into_owned(),
-                    );
-                    b.set_column(4 + i, &c);
-                    be.set_column(4 + i, &e);
                 }
             }
             (a, ae, b, be, fa, fb)

@@ -933,7 +933,7 @@ pub fn trim(ctx: &Context, spec: TrimSpec) -> crate::Result<TrimPoint> {
 /// from the neighbour's solution. Its callers retry a failed warm start cold with
 /// [`trim`].
 pub fn trim_from(ctx: &Context, spec: TrimSpec, start: &TrimPoint) -> crate::Result<TrimPoint> {
-    let problem = Problem::new(ctx, spec.clone())?;
+    let problem = Problem::new(ctx, spec)?;
     let z0: Vec<f64> = problem
         .vars
         .iter()

@@ -57,6 +57,12 @@ fn scaled_residuals(
     v.iter().all(|x| x.is_finite()).then_some(v)
 }
 
+/// The scaled Jacobian (rows `eqs`, scaled by `sc`) from the SI residual columns of
+/// [`Problem::jacobian_exact`].
+fn scaled(cols: &[[f64; 9]], eqs: &[usize], sc: &[f64; 9]) -> DMatrix<f64> {
+    DMatrix::from_fn(eqs.len(), cols.len(), |r, k| cols[k][eqs[r]] * sc[eqs[r]])
+}
+
 /// How a run takes its Jacobian; a run whose steps stall moves to the next.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 enum JacMode {
@@ -87,7 +93,7 @@ fn jacobian_kinked(
     if mode != JacMode::Fd
         && let Some((cols, kinked)) = p.jacobian_exact_kinked(ws, z)
     {
-        let exact = DMatrix::from_fn(eqs.len(), n, |r, k| cols[k][eqs[r]] * sc[eqs[r]]);
+        let exact = scaled(&cols, eqs, sc);
         if exact.iter().all(|v| v.is_finite()) {
             j = exact;
             by_fd = if mode == JacMode::ExactKinkedFd {
@@ -114,23 +120,21 @@ fn jacobian_kinked(
     Some((j, kinks))
 }
 
-/// [`jacobian_kinked`]'s matrix.
-fn jacobian(
-    p: &Problem,
-    ws: &mut crate::model::Workspace,
-    z: &[f64],
-    eqs: &[usize],
-    sc: &[f64; 9],
-    mode: JacMode,
-) -> Option<DMatrix<f64>> {
-    jacobian_kinked(p, ws, z, eqs, sc, mode).map(|(j, _)| j)
+/// Whether unknown `k` at `zk` lies on its lower and on its upper bound, to `rel` of
+/// its range.
+fn bound_sides(p: &Problem, k: usize, zk: f64, rel: f64) -> (bool, bool) {
+    let (lo, hi) = p.bounds[k];
+    let tol = rel * (hi - lo);
+    (zk <= lo + tol, zk >= hi - tol)
 }
+
+/// How close to a bound an unknown lies on it for the active set and the inward columns.
+const ON_BOUND: f64 = 1e-12;
 
 /// Whether unknown `k` at `zk` lies on a bound of its box (as the active set tests it).
 fn on_bound(p: &Problem, k: usize, zk: f64) -> bool {
-    let (lo, hi) = p.bounds[k];
-    let tol = 1e-12 * (hi - lo);
-    zk <= lo + tol || zk >= hi - tol
+    let (lo, hi) = bound_sides(p, k, zk, ON_BOUND);
+    lo || hi
 }
 
 /// The columns of the unknowns lying on a bound of their box whose exact column is zero
@@ -250,9 +254,8 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
         let g = j.transpose() * &r;
         let free: Vec<usize> = (0..n)
             .filter(|&k| {
-                let (lo, hi) = p.bounds[k];
-                let tol = 1e-12 * (hi - lo);
-                !((z[k] <= lo + tol && g[k] > 0.0) || (z[k] >= hi - tol && g[k] < 0.0))
+                let (lo, hi) = bound_sides(p, k, z[k], ON_BOUND);
+                !((lo && g[k] > 0.0) || (hi && g[k] < 0.0))
             })
             .collect();
         let jf = j.select_columns(&free);
@@ -331,10 +334,11 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
     }
 }
 
+/// Whether unknown `k` at `zk` is reported saturated (within 1e-9 of its range of a
+/// bound).
 fn at_bound(p: &Problem, k: usize, zk: f64) -> bool {
-    let (lo, hi) = p.bounds[k];
-    let tol = 1e-9 * (hi - lo);
-    zk <= lo + tol || zk >= hi - tol
+    let (lo, hi) = bound_sides(p, k, zk, 1e-9);
+    lo || hi
 }
 
 fn saturation(p: &Problem, z: &[f64]) -> Option<TrimStatus> {
@@ -367,7 +371,7 @@ fn chord(
     if eqs.len() != n || cols.len() != n {
         return None;
     }
-    let j = DMatrix::from_fn(n, n, |r, k| cols[k][eqs[r]] * sc[eqs[r]]);
+    let j = scaled(cols, &eqs, &sc);
     if !j.iter().all(|v| v.is_finite()) {
         return None;
     }
@@ -500,8 +504,8 @@ fn finish(
         .then(|| p.jacobian_exact_parts(ws, &z))
         .flatten()
         .map(|(cols, _, model)| {
-            // what `jacobian` computes in `JacMode::Exact`, keeping the parts
-            let j = DMatrix::from_fn(eqs.len(), z.len(), |r, k| cols[k][eqs[r]] * sc[eqs[r]]);
+            // what `jacobian_kinked` computes in `JacMode::Exact`, keeping the parts
+            let j = scaled(&cols, &eqs, &sc);
             (j, cols, model)
         })
         .filter(|(j, _, _)| j.iter().all(|v| v.is_finite()));
@@ -513,7 +517,12 @@ fn finish(
             )));
             Some(j)
         }
-        None => jacobian(p, ws, &z, &eqs, &sc, JacMode::Exact),
+        // no finite exact Jacobian: by differences (with `--jacobian fd` the exact one
+        // is still taken for the condition number when the model gives it)
+        None if p.ctx.jacobian == crate::eom::JacobianMethod::Exact => {
+            jacobian_kinked(p, ws, &z, &eqs, &sc, JacMode::Fd).map(|(j, _)| j)
+        }
+        None => jacobian_kinked(p, ws, &z, &eqs, &sc, JacMode::Exact).map(|(j, _)| j),
     };
     let cond = cond
         .map(|j| {
@@ -624,7 +633,7 @@ mod tests {
         let mut ws = ctx.model.workspace();
         let mut z = p.initial_guess(0.03, 0.5);
         z[k] = p.bounds[k].1;
-        let exact = jacobian(&p, &mut ws, &z, &eqs, &sc, JacMode::Exact).unwrap();
+        let (exact, _) = jacobian_kinked(&p, &mut ws, &z, &eqs, &sc, JacMode::Exact).unwrap();
         let r = scaled_residuals(&p, &mut ws, &z, &eqs, &sc).unwrap();
         let mut inward = exact.clone();
         // as if its column met a kink (a clip at the bound)
