@@ -210,6 +210,13 @@ pub struct Compiled {
     /// depends on `aero/cl-squared`, and the statements that do not affect
     /// forces or moments (run only with `Workspace::diagnostics`).
     pub ops: [Vec<Op>; 4],
+    /// Phases 0 and 1 cut to what a pass of the acceleration fixed point after the
+    /// first reruns (the statements that read, directly or not, an acceleration or a
+    /// value of the pass before); the rest keep their values from the pass before.
+    pub accel_ops: [Vec<Op>; 2],
+    /// Every property a statement of phases 0 to 2 writes, sorted (a held input on one
+    /// of them turns the cut passes off).
+    pub stmt_targets: Vec<usize>,
     /// Maximum stack depth of the programs.
     pub max_depth: usize,
     /// Initial property values.
@@ -843,7 +850,8 @@ impl Compiled {
             fcs_seed: None,
         };
         let mut acc = [0.0; 9];
-        let mut ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc);
+        let mut ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, false);
+        let cut = self.cut_passes(&sc);
         if self.reads_accel {
             // the fixed point acc = G(acc), G = the accelerations of the forces computed
             // with acc: plain iteration accelerated by Anderson mixing of depth 1 (a secant
@@ -867,7 +875,7 @@ impl Compiled {
                 }
                 prev = Some((acc, g, d));
                 acc = next;
-                ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc);
+                ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, cut);
                 if done {
                     break;
                 }
@@ -934,7 +942,8 @@ impl Compiled {
             fcs_seed: seed,
         };
         let mut acc = acc_f.map(Tangent::cst);
-        let mut ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc);
+        let mut ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, false);
+        let cut = self.cut_passes(&sc);
         let mut settled = !self.reads_accel;
         if self.reads_accel {
             // the tangent of the fixed point: T = G_acc·T + G_x·ẋ, iterated from T = 0 at
@@ -963,7 +972,7 @@ impl Compiled {
                     v: acc_f[i],
                     d: x[i],
                 });
-                ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc);
+                ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, cut);
                 let now = tangents(&ev);
                 let mut diff: f64 = 0.0;
                 let mut size: f64 = 0.0;
@@ -1088,6 +1097,19 @@ impl Compiled {
         ]
     }
 
+    /// Whether a fixed-point pass after the first may run the cut programs
+    /// ([`Compiled::accel_ops`]): not when the diagnostics program runs (it may write
+    /// what phase 0 reads) or a held input overrides a statement's value.
+    fn cut_passes<S: Scalar>(&self, sc: &Scratch<S>) -> bool {
+        !(sc.diagnostics || (sc.fcs.is_some() && !self.filters.is_empty()))
+            && sc
+                .extra
+                .iter()
+                .all(|(i, _)| self.stmt_targets.binary_search(i).is_err())
+    }
+
+    /// One pass of the model. `cut`: a pass of the acceleration fixed point after the
+    /// first, on the values the pass before left (see [`Compiled::accel_ops`]).
     fn evaluate_once<S: Scalar>(
         &self,
         sc: &mut Scratch<S>,
@@ -1095,7 +1117,9 @@ impl Compiled {
         c: &Ctl<S>,
         k: &Kin<S>,
         acc: &[S; 9],
+        cut: bool,
     ) -> Evaluation<S> {
+        let prog = if cut { &self.accel_ops } else { &self.ops[..2] };
         let k = *k;
         let h_agl = sc.height_agl.map(|h| h / FT).unwrap_or(1.0e6);
         for &(i, what) in &self.inputs {
@@ -1136,7 +1160,7 @@ impl Compiled {
             add3(s.pqr, we)
         };
         stack.clear();
-        run(&self.ops[0], values, stack, &self.tables, self.max_depth);
+        run(&prog[0], values, stack, &self.tables, self.max_depth);
         // engines
         let zero = S::cst(0.0);
         let mut pf = [zero; 3];
@@ -1184,7 +1208,7 @@ impl Compiled {
             }
         }
         stack.clear();
-        run(&self.ops[1], values, stack, &self.tables, self.max_depth);
+        run(&prog[1], values, stack, &self.tables, self.max_depth);
         let tw = tw2b(k.alpha, k.beta);
         let mut sums = self.sums(values);
         if !self.ops[2].is_empty() {

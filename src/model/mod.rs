@@ -544,6 +544,11 @@ impl Aircraft {
     pub fn program_sizes(&self) -> [usize; 4] {
         std::array::from_fn(|i| self.model.ops[i].len())
     }
+    /// Ops in the two programs a pass of the acceleration fixed point after the first
+    /// runs in place of the first two (see [`Compiled::accel_ops`]).
+    pub fn accel_program_sizes(&self) -> [usize; 2] {
+        std::array::from_fn(|i| self.model.accel_ops[i].len())
+    }
     /// Length of the compiled program (ops) and number of properties.
     pub fn program_size(&self) -> (usize, usize) {
         (

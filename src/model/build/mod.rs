@@ -16,7 +16,7 @@ mod propulsion;
 mod resolve;
 mod schedule;
 
-use super::compiled::Compiled;
+use super::compiled::{Compiled, In};
 use super::load::{Builder, resolve_includes};
 use super::program::edit_distance;
 use super::xml::{Budget, Node, parse_file_within, parse_str_within};
@@ -127,7 +127,25 @@ fn build_root(mut root: Node, path: &Path, budget: &mut Budget) -> Result<Aircra
     // where each property comes from, then the programs
     let (constants, mass_props) = constants::constants(&mut b, &met, &mass_model);
     let res = resolve::resolve(&mut b, &engines, &constants, clsq, gear_pos)?;
-    let sched = schedule::schedule(&mut b, &aero, &engines, &res.engine_out, clsq, gear_pos);
+    let accel_inputs = res
+        .inputs
+        .iter()
+        .filter(|x| matches!(x.1, In::Accel(_)))
+        .map(|x| x.0)
+        .collect();
+    let sched = schedule::schedule(
+        &mut b,
+        &aero,
+        &engines,
+        &res.engine_out,
+        &accel_inputs,
+        clsq,
+        gear_pos,
+    );
+    let mut stmt_targets: Vec<usize> = sched.targets.clone();
+    stmt_targets.extend(res.engine_out.iter().copied());
+    stmt_targets.sort_unstable();
+    stmt_targets.dedup();
 
     // initial values: declared ones; JSBSim's FGFCS starts with the gear down
     let mut initial = vec![0.0; b.reg.len()];
@@ -148,6 +166,8 @@ fn build_root(mut root: Node, path: &Path, budget: &mut Budget) -> Result<Aircra
         reg: std::sync::Arc::new(b.reg),
         tables: std::sync::Arc::new(b.tables),
         ops: sched.ops,
+        accel_ops: sched.accel_ops,
+        stmt_targets,
         max_depth: sched.max_depth,
         fresh: initial.clone(),
         initial,

@@ -21,6 +21,11 @@ pub(super) struct Schedule {
     pub clsq_passes: usize,
     /// Axis functions computed after cl-squared (zeroed before each pass).
     pub phase2_axis: Vec<usize>,
+    /// Phases 0 and 1 cut to the statements an acceleration-fixed-point pass after the
+    /// first must rerun (see [`accel_slice`]).
+    pub accel_ops: [Vec<Op>; 2],
+    /// The properties the statements of phases 0 to 2 write.
+    pub targets: Vec<usize>,
 }
 
 /// Order the statements (dependencies first, file order otherwise; loops broken in
@@ -30,6 +35,7 @@ pub(super) fn schedule(
     aero: &AeroSection,
     engines: &[Engine],
     engine_out: &HashSet<usize>,
+    accel_inputs: &HashSet<usize>,
     clsq: usize,
     gear_pos: usize,
 ) -> Schedule {
@@ -138,19 +144,7 @@ pub(super) fn schedule(
     }
     needed_props.insert(gear_pos);
     for e in engines {
-        needed_props.insert(e.throttle);
-        needed_props.insert(e.reverser);
-        needed_props.insert(e.advance);
-        match &e.kind {
-            EngineKind::Turbine(t) => {
-                needed_props.extend([t.idle, t.mil, t.aug].into_iter().flatten())
-            }
-            EngineKind::Piston(p, _) => {
-                needed_props.insert(p.mixture);
-            }
-            EngineKind::Turboprop(t, _) => needed_props.extend(t.power_vc),
-            _ => {}
-        }
+        needed_props.extend(engine_reads(e));
     }
     let mut needed = vec![false; n];
     loop {
@@ -166,7 +160,18 @@ pub(super) fn schedule(
             break;
         }
     }
+    let rerun = accel_slice(
+        b,
+        &order,
+        &reads,
+        &phase,
+        &needed,
+        engines,
+        engine_out,
+        accel_inputs,
+    );
     let mut ops: [Vec<Op>; 4] = Default::default();
+    let mut accel_ops: [Vec<Op>; 2] = Default::default();
     let mut max_depth = 0;
     for &k in &order {
         let s = &b.stmts[k];
@@ -174,6 +179,12 @@ pub(super) fn schedule(
         let mut depth = 0;
         compile(&s.expr, prog, &mut depth, &mut max_depth);
         prog.push(Op::Store(s.target as u32));
+        if rerun[k] && phase[k] < 2 {
+            let prog = &mut accel_ops[phase[k] as usize];
+            let mut depth = 0;
+            compile(&s.expr, prog, &mut depth, &mut max_depth);
+            prog.push(Op::Store(s.target as u32));
+        }
     }
     // does lift (or any body force) itself depend on cl-squared?
     let lift_dep = b.stmts.iter().enumerate().any(|(k, s)| {
@@ -196,10 +207,113 @@ pub(super) fn schedule(
             .push("lift depends on aero/cl-squared: solved by 3 fixed-point passes".into());
     }
 
+    let targets = (0..n)
+        .filter(|&k| needed[k])
+        .map(|k| b.stmts[k].target)
+        .collect();
     Schedule {
         ops,
         max_depth,
         clsq_passes,
         phase2_axis,
+        accel_ops,
+        targets,
     }
+}
+
+/// The properties an engine model reads (besides the air data).
+pub(super) fn engine_reads(e: &Engine) -> Vec<usize> {
+    let mut r = vec![e.throttle, e.reverser, e.advance];
+    match &e.kind {
+        EngineKind::Turbine(t) => r.extend([t.idle, t.mil, t.aug].into_iter().flatten()),
+        EngineKind::Piston(p, _) => r.push(p.mixture),
+        EngineKind::Turboprop(t, _) => r.extend(t.power_vc),
+        _ => {}
+    }
+    r
+}
+
+/// Which statements of phases 0 and 1 a pass of the acceleration fixed point after
+/// the first must rerun, when the passes carry every value from one to the next and
+/// the diagnostics program does not run (`Compiled::evaluate_once`).
+///
+/// The others compute what they computed in the pass before, to the bit: they read
+/// nothing that changed. A statement is rerun when it reads an acceleration input, a
+/// property a rerun statement or engine writes, or a property written at or after it
+/// in the pass (in the first pass it read the initial value, in the next the last
+/// pass's); and every writer of a property one rerun statement writes is rerun, so
+/// that the writes keep their order. Engines (between phases 0 and 1) and phase 2
+/// (the cl-squared part, iterated within a pass) are always rerun.
+#[allow(clippy::too_many_arguments)]
+fn accel_slice(
+    b: &Builder,
+    order: &[usize],
+    reads: &[Vec<usize>],
+    phase: &[u8],
+    needed: &[bool],
+    engines: &[Engine],
+    engine_out: &HashSet<usize>,
+    accel_inputs: &HashSet<usize>,
+) -> Vec<bool> {
+    let n = b.stmts.len();
+    // the rank of each run statement in a pass: phase 0, the engines, phase 1, phase 2
+    let mut run: Vec<usize> = order.iter().copied().filter(|&k| needed[k]).collect();
+    run.sort_by_key(|&k| phase[k]);
+    let mut rank = vec![usize::MAX; n];
+    let engine_rank = run.iter().take_while(|&&k| phase[k] == 0).count();
+    for (r, &k) in run.iter().enumerate() {
+        rank[k] = if phase[k] == 0 { r } else { r + 1 };
+    }
+    let mut last_write: HashMap<usize, usize> = HashMap::new();
+    let mut writers: HashMap<usize, Vec<usize>> = HashMap::new();
+    for &k in &run {
+        let t = b.stmts[k].target;
+        let e = last_write.entry(t).or_insert(0);
+        *e = (*e).max(rank[k]);
+        writers.entry(t).or_default().push(k);
+    }
+    for &p in engine_out {
+        let e = last_write.entry(p).or_insert(0);
+        *e = (*e).max(engine_rank);
+    }
+    let mut rerun = vec![false; n];
+    let mut changed_props: HashSet<usize> = accel_inputs.clone();
+    for &k in &run {
+        if phase[k] == 2 {
+            rerun[k] = true;
+            changed_props.insert(b.stmts[k].target);
+        }
+    }
+    loop {
+        let mut changed = false;
+        if engines
+            .iter()
+            .any(|e| engine_reads(e).iter().any(|p| changed_props.contains(p)))
+        {
+            for &p in engine_out {
+                changed |= changed_props.insert(p);
+            }
+        }
+        for &k in &run {
+            if rerun[k] {
+                continue;
+            }
+            let hit = reads[k].iter().any(|p| {
+                changed_props.contains(p) || last_write.get(p).is_some_and(|&w| w >= rank[k])
+            });
+            if hit {
+                rerun[k] = true;
+                changed = true;
+                let t = b.stmts[k].target;
+                changed_props.insert(t);
+                for &w in writers.get(&t).into_iter().flatten() {
+                    rerun[w] = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    rerun
 }
