@@ -19,6 +19,10 @@ use std::path::{Path, PathBuf};
 #[path = "../tests/common/mod.rs"]
 mod common;
 
+/// The allocator the `fq` binary runs with (src/main.rs), so that these figures are its.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn bench(c: &mut Criterion) {
     let mut cases: Vec<(String, PathBuf, TrimSpec)> = vec![(
         "boxwing".into(),

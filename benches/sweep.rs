@@ -17,6 +17,10 @@ use fq::units::SpeedSpec;
 use std::hint::black_box;
 use std::path::Path;
 
+/// The allocator the `fq` binary runs with (src/main.rs), so that these figures are its.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn bench(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/boxwing.xml");
     let ac = Aircraft::load(&path).expect("box wing loads");
