@@ -5,10 +5,29 @@
 //! `Workspace::diagnostics` on, which runs every pass whole (the diagnostics program
 //! writes nothing a force reads, so the values must be the same, not merely close).
 mod common;
-use fq::eom::{derivative, jacobian};
+use fq::eom::{Context, derivative, jacobian};
 use fq::model::Aircraft;
 use fq::trim::{TrimSpec, trim};
 use fq::units::{FT, SpeedSpec};
+
+const ROOT: &str = env!("CARGO_MANIFEST_DIR");
+
+/// The state derivative and exact Jacobian at `x`, once with the cut passes and once with
+/// whole ones (`diagnostics`), asserted the same to the bit.
+fn same_both_ways(ctx: &Context, x: &fq::eom::StateVec, c: &fq::model::Controls, what: &str) {
+    let mut fast = ctx.model.workspace();
+    let mut full = ctx.model.workspace();
+    full.diagnostics = true;
+    let (a, ea) = derivative(ctx, &mut fast, x, c, 0.0, 0.0, [0.0; 3]);
+    let (b, eb) = derivative(ctx, &mut full, x, c, 0.0, 0.0, [0.0; 3]);
+    assert_eq!(a, b, "{what}: state derivative");
+    assert_eq!(ea.force(), eb.force(), "{what}: force");
+    assert_eq!(ea.moment(), eb.moment(), "{what}: moment");
+    let ja = jacobian(ctx, &mut fast, x, c);
+    let jb = jacobian(ctx, &mut full, x, c);
+    assert!(ja.is_some(), "{what}: no exact Jacobian");
+    assert_eq!(ja, jb, "{what}: exact Jacobian");
+}
 
 #[test]
 fn cut_fixed_point_passes_equal_whole_ones_to_the_bit() {
@@ -34,18 +53,56 @@ fn cut_fixed_point_passes_equal_whole_ones_to_the_bit() {
             off[k] += d;
         }
         for x in [t.state, off] {
-            let mut fast = ac.workspace();
-            let mut full = ac.workspace();
-            full.diagnostics = true;
-            let (a, ea) = derivative(&ctx, &mut fast, &x, &t.controls, 0.0, 0.0, [0.0; 3]);
-            let (b, eb) = derivative(&ctx, &mut full, &x, &t.controls, 0.0, 0.0, [0.0; 3]);
-            assert_eq!(a, b, "f16 {h_ft} ft M {mach}: state derivative");
-            assert_eq!(ea.force(), eb.force());
-            assert_eq!(ea.moment(), eb.moment());
-            let ja = jacobian(&ctx, &mut fast, &x, &t.controls);
-            let jb = jacobian(&ctx, &mut full, &x, &t.controls);
-            assert!(ja.is_some(), "f16 {h_ft} ft M {mach}: no exact Jacobian");
-            assert_eq!(ja, jb, "f16 {h_ft} ft M {mach}: exact Jacobian");
+            same_both_ways(&ctx, &x, &t.controls, &format!("f16 {h_ft} ft M {mach}"));
         }
+    }
+}
+
+/// A statement that overwrites an input (here an FCS function writing the pitch-trim
+/// command, which every pass sets first) is rerun by the cut passes even though it reads
+/// no acceleration: otherwise the passes after the first would see the input's value
+/// where the first saw the statement's. The tiny aircraft
+/// (`tests/fixtures/models/tiny.xml`) with a load-factor term in its pitch channel.
+#[test]
+fn a_statement_overwriting_an_input_is_rerun_by_the_cut_passes() {
+    let xml = std::fs::read_to_string(format!("{ROOT}/tests/fixtures/models/tiny.xml"))
+        .unwrap()
+        .replacen(
+            r#"<channel name="Pitch">"#,
+            r#"<channel name="Pitch">
+      <fcs_function name="trim schedule">
+        <function><product><value>0.002</value><property>velocities/u-fps</property></product></function>
+        <output>fcs/pitch-trim-cmd-norm</output>
+      </fcs_function>
+      <pure_gain name="nz term">
+        <input>accelerations/n-pilot-z-norm</input>
+        <gain>-0.05</gain>
+      </pure_gain>"#,
+            1,
+        )
+        .replacen(
+            "<input>fcs/pitch-trim-cmd-norm</input>",
+            "<input>fcs/pitch-trim-cmd-norm</input>\n        <input>fcs/nz-term</input>",
+            1,
+        );
+    assert!(xml.contains("fcs/nz-term</input>") && xml.contains("trim schedule"));
+    let path = std::path::PathBuf::from(format!("{ROOT}/tests/fixtures/models/tiny_nz.xml"));
+    let ac = Aircraft::from_xml_str(&xml, &path).unwrap();
+    let sizes = ac.accel_program_sizes();
+    assert!(sizes[0] + sizes[1] > 0, "no cut program: {sizes:?}");
+    let ctx = Context::new(&ac).unwrap();
+    let t = trim(&ctx, TrimSpec::level(1000.0, SpeedSpec::Tas(60.0))).unwrap();
+    assert!(t.converged(), "{:?}", t.status);
+    // the trim command the schedule writes is not the control's (0): the case matters
+    let mut ws = ac.workspace();
+    ws.diagnostics = true;
+    let _ = derivative(&ctx, &mut ws, &t.state, &t.controls, 0.0, 0.0, [0.0; 3]);
+    let trim_cmd = ac.property(&ws, "fcs/pitch-trim-cmd-norm").unwrap();
+    assert!(trim_cmd.abs() > 0.05, "pitch trim command {trim_cmd}");
+    let mut off = t.state;
+    off[4] += 0.05;
+    off[2] += 2.0;
+    for x in [t.state, off] {
+        same_both_ways(&ctx, &x, &t.controls, "tiny with a load-factor term");
     }
 }

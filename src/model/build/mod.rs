@@ -16,7 +16,7 @@ mod propulsion;
 mod resolve;
 mod schedule;
 
-use super::compiled::{Compiled, In};
+use super::compiled::Compiled;
 use super::load::{Builder, resolve_includes};
 use super::program::edit_distance;
 use super::xml::{Budget, Node, parse_file_within, parse_str_within};
@@ -127,18 +127,12 @@ fn build_root(mut root: Node, path: &Path, budget: &mut Budget) -> Result<Aircra
     // where each property comes from, then the programs
     let (constants, mass_props) = constants::constants(&mut b, &met, &mass_model);
     let res = resolve::resolve(&mut b, &engines, &constants, clsq, gear_pos)?;
-    let accel_inputs = res
-        .inputs
-        .iter()
-        .filter(|x| matches!(x.1, In::Accel(_)))
-        .map(|x| x.0)
-        .collect();
     let sched = schedule::schedule(
         &mut b,
         &aero,
         &engines,
         &res.engine_out,
-        &accel_inputs,
+        &res.inputs,
         clsq,
         gear_pos,
     );

@@ -2,7 +2,7 @@
 //! runs: before the engines, after them, after `aero/cl-squared` (iterated when lift
 //! depends on it), and a diagnostics program for what no force, moment or engine needs.
 
-use super::super::compiled::Frame;
+use super::super::compiled::{Frame, In};
 use super::super::load::Builder;
 use super::super::program::{Op, compile};
 use super::super::propulsion::{Engine, EngineKind};
@@ -35,7 +35,7 @@ pub(super) fn schedule(
     aero: &AeroSection,
     engines: &[Engine],
     engine_out: &HashSet<usize>,
-    accel_inputs: &HashSet<usize>,
+    inputs: &[(usize, In)],
     clsq: usize,
     gear_pos: usize,
 ) -> Schedule {
@@ -160,6 +160,12 @@ pub(super) fn schedule(
             break;
         }
     }
+    let accel_inputs: HashSet<usize> = inputs
+        .iter()
+        .filter(|x| matches!(x.1, In::Accel(_)))
+        .map(|x| x.0)
+        .collect();
+    let inputs: HashSet<usize> = inputs.iter().map(|x| x.0).collect();
     let rerun = accel_slice(
         b,
         &order,
@@ -168,7 +174,8 @@ pub(super) fn schedule(
         &needed,
         engines,
         engine_out,
-        accel_inputs,
+        &accel_inputs,
+        &inputs,
     );
     let mut ops: [Vec<Op>; 4] = Default::default();
     let mut accel_ops: [Vec<Op>; 2] = Default::default();
@@ -242,7 +249,8 @@ pub(super) fn engine_reads(e: &Engine) -> Vec<usize> {
 /// property a rerun statement or engine writes, or a property written at or after it
 /// in the pass (in the first pass it read the initial value, in the next the last
 /// pass's); and every writer of a property one rerun statement writes is rerun, so
-/// that the writes keep their order. Engines (between phases 0 and 1) and phase 2
+/// that the writes keep their order, as is every statement that overwrites an input (the
+/// pass sets the inputs first). Engines (between phases 0 and 1) and phase 2
 /// (the cl-squared part, iterated within a pass) are always rerun.
 #[allow(clippy::too_many_arguments)]
 fn accel_slice(
@@ -254,6 +262,7 @@ fn accel_slice(
     engines: &[Engine],
     engine_out: &HashSet<usize>,
     accel_inputs: &HashSet<usize>,
+    inputs: &HashSet<usize>,
 ) -> Vec<bool> {
     let n = b.stmts.len();
     // the rank of each run statement in a pass: phase 0, the engines, phase 1, phase 2
@@ -282,6 +291,11 @@ fn accel_slice(
         if phase[k] == 2 {
             rerun[k] = true;
             changed_props.insert(b.stmts[k].target);
+        }
+        // every pass sets the inputs first: a statement that overwrites one must write
+        // again after it (its value is what it was, so its readers need not rerun)
+        if inputs.contains(&b.stmts[k].target) {
+            rerun[k] = true;
         }
     }
     loop {
