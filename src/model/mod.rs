@@ -545,7 +545,9 @@ impl Aircraft {
         std::array::from_fn(|i| self.model.ops[i].len())
     }
     /// Ops in the two programs a pass of the acceleration fixed point after the first
-    /// runs in place of the first two (see [`Compiled::accel_ops`]).
+    /// runs in place of the first two of [`Aircraft::program_sizes`]: the statements
+    /// that read an acceleration, a value one of them writes, or a value of the pass
+    /// before (both 0 for a model whose FCS reads no acceleration).
     pub fn accel_program_sizes(&self) -> [usize; 2] {
         std::array::from_fn(|i| self.model.accel_ops[i].len())
     }

@@ -265,6 +265,10 @@ fn accel_slice(
     inputs: &HashSet<usize>,
 ) -> Vec<bool> {
     let n = b.stmts.len();
+    if accel_inputs.is_empty() {
+        // no fixed point: one pass, nothing to cut
+        return vec![false; n];
+    }
     // the rank of each run statement in a pass: phase 0, the engines, phase 1, phase 2
     let mut run: Vec<usize> = order.iter().copied().filter(|&k| needed[k]).collect();
     run.sort_by_key(|&k| phase[k]);
