@@ -1,6 +1,6 @@
 //! The acceleration fixed point of an FCS that reads accelerations (the f16's g-command
-//! loop; the Camel's, after its engine) reruns, after its first pass, only the statements that read an acceleration or
-//! a value of the pass before (`Compiled::accel_ops`). Those passes must give what the
+//! loop; the Camel's, after its engine) reruns, after its first pass, only the statements
+//! that read an acceleration or a value of the pass before (`Compiled::accel_ops`). Those passes must give what the
 //! whole program gives, to the bit: the reference here is the same evaluation with
 //! `Workspace::diagnostics` on, which runs every pass whole (the diagnostics program
 //! writes nothing a force reads, so the values must be the same, not merely close).
