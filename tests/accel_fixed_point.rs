@@ -30,6 +30,10 @@ fn same_both_ways(ctx: &Context, x: &fq::eom::StateVec, c: &fq::model::Controls,
 }
 
 #[test]
+#[cfg_attr(
+    fq_no_jsbsim,
+    ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
+)]
 fn cut_fixed_point_passes_equal_whole_ones_to_the_bit() {
     let Some(root) = common::jsbsim_root_or_skip("accel_fixed_point") else {
         return;

@@ -122,6 +122,10 @@ fn exact_jacobian_matches_finite_differences_on_the_box_wing() {
 }
 
 #[test]
+#[cfg_attr(
+    fq_no_jsbsim,
+    ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
+)]
 fn exact_jacobian_matches_finite_differences_on_the_jsbsim_aircraft() {
     let Some(root) = common::jsbsim_root_or_skip("jacobian") else {
         return;
@@ -214,6 +218,10 @@ const SWITCH_POINT: (&str, f64) = ("f16", 0.9);
 /// within one step's change plus their error estimate and the rounding floor. Δ = 1e-4
 /// keeps those stencils' points (u ± 2·1e-5·V moves Mach by 1.8e-5) on one side.
 #[test]
+#[cfg_attr(
+    fq_no_jsbsim,
+    ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
+)]
 fn exact_jacobian_is_continuous_across_the_f16_switch() {
     const DELTA_MACH: f64 = 1e-4;
     // FULL-state columns of v, p and r

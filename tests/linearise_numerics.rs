@@ -189,6 +189,10 @@ fn gust_columns_mirror_the_velocity_columns() {
 const GUST_FROM_STATE: f64 = 5e-16;
 
 #[test]
+#[cfg_attr(
+    fq_no_jsbsim,
+    ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
+)]
 fn gust_columns_through_a_kink_match_their_own_stencil() {
     let Some(root) =
         common::jsbsim_root_or_skip("gust_columns_through_a_kink_match_their_own_stencil")

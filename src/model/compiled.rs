@@ -214,8 +214,8 @@ pub struct Compiled {
     /// first reruns (the statements that read, directly or not, an acceleration or a
     /// value of the pass before); the rest keep their values from the pass before.
     pub accel_ops: [Vec<Op>; 2],
-    /// Every property a statement of phases 0 to 2 writes, sorted (a held input on one
-    /// of them turns the cut passes off).
+    /// Every property a statement of phases 0 to 2 or an engine writes, sorted (a held
+    /// input on one of them turns the cut passes off).
     pub stmt_targets: Vec<usize>,
     /// Maximum stack depth of the programs.
     pub max_depth: usize,
@@ -851,8 +851,8 @@ impl Compiled {
         };
         let mut acc = [0.0; 9];
         let mut ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, false);
-        let cut = self.cut_passes(&sc);
         if self.reads_accel {
+            let cut = self.cut_passes(&sc);
             // the fixed point acc = G(acc), G = the accelerations of the forces computed
             // with acc: plain iteration accelerated by Anderson mixing of depth 1 (a secant
             // step along the last two residuals), dropped for a step whenever the residual
@@ -943,9 +943,9 @@ impl Compiled {
         };
         let mut acc = acc_f.map(Tangent::cst);
         let mut ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, false);
-        let cut = self.cut_passes(&sc);
         let mut settled = !self.reads_accel;
         if self.reads_accel {
+            let cut = self.cut_passes(&sc);
             // the tangent of the fixed point: T = G_acc·T + G_x·ẋ, iterated from T = 0 at
             // the converged values, carrying the values from pass to pass as the f64
             // passes do (each pass one dual evaluation); settled when neither the

@@ -136,10 +136,6 @@ fn build_root(mut root: Node, path: &Path, budget: &mut Budget) -> Result<Aircra
         clsq,
         gear_pos,
     );
-    let mut stmt_targets: Vec<usize> = sched.targets.clone();
-    stmt_targets.extend(res.engine_out.iter().copied());
-    stmt_targets.sort_unstable();
-    stmt_targets.dedup();
 
     // initial values: declared ones; JSBSim's FGFCS starts with the gear down
     let mut initial = vec![0.0; b.reg.len()];
@@ -161,7 +157,7 @@ fn build_root(mut root: Node, path: &Path, budget: &mut Budget) -> Result<Aircra
         tables: std::sync::Arc::new(b.tables),
         ops: sched.ops,
         accel_ops: sched.accel_ops,
-        stmt_targets,
+        stmt_targets: sched.targets,
         max_depth: sched.max_depth,
         fresh: initial.clone(),
         initial,

@@ -24,7 +24,7 @@ pub(super) struct Schedule {
     /// Phases 0 and 1 cut to the statements an acceleration-fixed-point pass after the
     /// first must rerun (see [`accel_slice`]).
     pub accel_ops: [Vec<Op>; 2],
-    /// The properties the statements of phases 0 to 2 write.
+    /// The properties the statements of phases 0 to 2 and the engines write, sorted.
     pub targets: Vec<usize>,
 }
 
@@ -214,10 +214,13 @@ pub(super) fn schedule(
             .push("lift depends on aero/cl-squared: solved by 3 fixed-point passes".into());
     }
 
-    let targets = (0..n)
+    let mut targets: Vec<usize> = (0..n)
         .filter(|&k| needed[k])
         .map(|k| b.stmts[k].target)
+        .chain(engine_out.iter().copied())
         .collect();
+    targets.sort_unstable();
+    targets.dedup();
     Schedule {
         ops,
         max_depth,
@@ -289,6 +292,7 @@ fn accel_slice(
         let e = last_write.entry(p).or_insert(0);
         *e = (*e).max(engine_rank);
     }
+    let engine_inputs: HashSet<usize> = engines.iter().flat_map(engine_reads).collect();
     let mut rerun = vec![false; n];
     let mut changed_props: HashSet<usize> = accel_inputs.clone();
     for &k in &run {
@@ -304,10 +308,7 @@ fn accel_slice(
     }
     loop {
         let mut changed = false;
-        if engines
-            .iter()
-            .any(|e| engine_reads(e).iter().any(|p| changed_props.contains(p)))
-        {
+        if engine_inputs.iter().any(|p| changed_props.contains(p)) {
             for &p in engine_out {
                 changed |= changed_props.insert(p);
             }
