@@ -3,10 +3,13 @@
 
     .venv/bin/python scripts/sas_jsbsim_check.py [--fq target/release/fq] [--json OUT.json]
 
-1. `fq sas data/boxwing.xml --actuator-lag 0 --sensor-lag 0 --washout 0 --out TMP/design`
-   designs static gains (no actuator, sensor or washout states: see below why) and
-   writes the gains as a JSBSim <system> (sas_system.xml) with fq's linear closed-loop
-   roots (sas.json, augmented_modes).
+1. `fq sas data/boxwing.xml --gains GAINS --out TMP/design` grades the static gains of
+   GAINS (no actuator, sensor or washout states: see below why; default
+   tests/fixtures/sas/boxwing_cruise_static_gains.toml, what
+   `fq sas data/boxwing.xml --actuator-lag 0 --sensor-lag 0 --washout 0` designed; a
+   committed design, so that the check does not follow the Nelder-Mead optimiser's last
+   bits) and writes them as a JSBSim <system> (sas_system.xml) with fq's linear
+   closed-loop roots (sas.json, augmented_modes).
 2. A copy of data/boxwing.xml loads that system (<system file="sas_system"/>, placed
    before <flight_control>) and adds fq-sas/{elevator,aileron,rudder}-cmd-norm to the
    Pitch, Roll and Yaw trim summers (the Engines directory is linked beside it).
@@ -129,12 +132,14 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--fq", default=os.path.join(ROOT, "target", "release", "fq"))
     ap.add_argument("--json", default=None)
+    ap.add_argument("--gains", default=os.path.join(ROOT, "tests", "fixtures", "sas",
+                                                    "boxwing_cruise_static_gains.toml"),
+                    help="the static design to check (an fq-sas-gains/1 file with zero lags)")
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="fq-sas-check-")
     try:
         design_dir = os.path.join(tmp, "design")
-        fq_json(a.fq, ["sas", "data/boxwing.xml", "--actuator-lag", "0", "--sensor-lag", "0",
-                       "--washout", "0", "--out", design_dir])
+        fq_json(a.fq, ["sas", "data/boxwing.xml", "--gains", a.gains, "--out", design_dir])
         with open(os.path.join(design_dir, "sas.json")) as fh:
             design = json.load(fh)
         model_dir = os.path.join(tmp, "model")

@@ -3,15 +3,18 @@
 from a time simulation, written as a fixture for tests/fcs_dynamics.rs.
 
     .venv/bin/python scripts/sas_jsbsim_fcs_roots.py [--fq target/release/fq]
+        [--gains tests/fixtures/sas/boxwing_cruise_gains.toml]
         [--out tests/fixtures/jsbsim/sas_fcs_roots.json]
 
 FGLinearization cannot carry FCS filter states (jsbsim-notes, section (c)), so the roots
 of the box wing with the design's sas_system.xml (its sensor and actuator lag_filters and
 its yaw washout_filter) are identified from small-perturbation trajectories instead:
 
-1. `fq sas data/boxwing.xml --out TMP/design` (the default lags: actuators 0.05 s,
-   sensors 0.02 s, washout 4 s) and the augmented box wing (as scripts/sas_jsbsim_check.py
-   builds it).
+1. `fq sas data/boxwing.xml --gains GAINS --out TMP/design` (GAINS by default the
+   committed tests/fixtures/sas/boxwing_cruise_gains.toml: what `fq sas data/boxwing.xml`
+   designed with the default lags, actuators 0.05 s, sensors 0.02 s, washout 4 s; kept so
+   that the fixture does not follow the optimiser's last bits) and the augmented box wing
+   (as scripts/sas_jsbsim_check.py builds it).
 2. JSBSim loads and trims it (FGTrim tFull) at DT = 1/1200 s (the filters' Tustin
    coefficients come from the dt at load), then runs with rectangular
    Euler integrators (so one step is a function of the state at its start: a one-step map),
@@ -111,11 +114,14 @@ def main():
     ap.add_argument("--fq", default=os.path.join(ROOT, "target", "release", "fq"))
     ap.add_argument("--out", default=os.path.join(ROOT, "tests", "fixtures", "jsbsim",
                                                   "sas_fcs_roots.json"))
+    ap.add_argument("--gains", default=os.path.join(ROOT, "tests", "fixtures", "sas",
+                                                    "boxwing_cruise_gains.toml"),
+                    help="the design to simulate (an fq-sas-gains/1 file)")
     a = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix="fq-sas-fcs-")
     try:
         design_dir = os.path.join(tmp, "design")
-        sc.fq_json(a.fq, ["sas", "data/boxwing.xml", "--out", design_dir])
+        sc.fq_json(a.fq, ["sas", "data/boxwing.xml", "--gains", a.gains, "--out", design_dir])
         with open(os.path.join(design_dir, "sas_system.xml")) as fh:
             system = fh.read()
         filt = filters(system)

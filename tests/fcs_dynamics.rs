@@ -334,14 +334,20 @@ fn roots_of(v: &serde_json::Value) -> Vec<(String, [f64; 2])> {
         .collect()
 }
 
-/// `fq sas` on the box wing at its cruise with the default lags, and the box wing loading
-/// its `sas_system.xml` (trim summers adding `fq-sas/*-cmd-norm`): the design's
-/// `sas.json` and the augmented model's path.
+/// `fq sas` on the box wing at its cruise grading the committed design
+/// `tests/fixtures/sas/boxwing_cruise_gains.toml` (what `fq sas data/boxwing.xml --out`
+/// designed with the default lags, kept so that these checks of the system file and the
+/// closed loop do not follow the optimiser's last bits: its Nelder-Mead search can move
+/// to another local optimum on a 1e-13 change of the trim; the design itself is checked
+/// by `tests/sas.rs`), and the box wing loading its `sas_system.xml` (trim summers adding
+/// `fq-sas/*-cmd-norm`): the design's `sas.json` and the augmented model's path.
 fn sas_model(dir: &Path) -> (serde_json::Value, PathBuf) {
     let design = dir.join("design");
     let o = fq(&[
         "sas",
         "data/boxwing.xml",
+        "--gains",
+        "tests/fixtures/sas/boxwing_cruise_gains.toml",
         "--out",
         design.to_str().expect("path"),
     ]);

@@ -573,8 +573,11 @@ fn the_gains_file_closes_the_loop_in_assess_and_sas() {
 }
 
 /// The gains as a JSBSim `<system>` back in the nonlinear model, in fq: the static design
-/// (no actuator, sensor or washout states, which fq's FCS holds at their DC gain) written
-/// by `fq sas --out` as `sas_system.xml`, loaded by a copy of the box wing whose trim
+/// (no actuator, sensor or washout states, which fq's FCS holds at their DC gain;
+/// committed as `tests/fixtures/sas/boxwing_cruise_static_gains.toml`, what
+/// `fq sas data/boxwing.xml --actuator-lag 0 --sensor-lag 0 --washout 0` designed, so that
+/// the check does not follow the optimiser's last bits) written by `fq sas --gains --out`
+/// as `sas_system.xml`, loaded by a copy of the box wing whose trim
 /// summers add `fq-sas/*-cmd-norm`; fq's trim and linearisation of that XML give the
 /// linear design's roots to 5e-9 of |λ| (achieved 7.3e-10, the linearisation's own
 /// accuracy; the issue asks for 1 %).
@@ -586,12 +589,8 @@ fn the_system_file_in_the_nonlinear_model_reproduces_the_static_design() {
     let o = fq(&[
         "sas",
         "data/boxwing.xml",
-        "--actuator-lag",
-        "0",
-        "--sensor-lag",
-        "0",
-        "--washout",
-        "0",
+        "--gains",
+        "tests/fixtures/sas/boxwing_cruise_static_gains.toml",
         "--out",
         design.to_str().expect("path"),
     ]);
