@@ -251,7 +251,8 @@ pub struct Trim {
     pub saturated_variables: Vec<String>,
     /// The status in words.
     pub status_text: String,
-    /// Iterations used.
+    /// Iterations used: Levenberg-Marquardt steps (each with a fresh Jacobian) and chord
+    /// steps (each one plain evaluation) together, over every start tried.
     pub iterations: usize,
     /// Scaled-residual tolerance.
     pub tolerance: f64,

@@ -215,7 +215,8 @@ pub struct TrimPoint {
     pub spec: TrimSpec,
     /// Why the solver stopped.
     pub status: TrimStatus,
-    /// Iterations used.
+    /// Iterations used: Levenberg-Marquardt steps (each with a fresh Jacobian) and chord
+    /// steps (each one plain evaluation) together, over every start tried.
     pub iterations: usize,
     /// Residuals per equation.
     pub residuals: Vec<Residual>,

@@ -14,7 +14,9 @@
 //! on at once. An unknown lying on its bound takes a one-sided column into the box
 //! (there only the inside slope matters, and a clip in the model can make the exact one
 //! zero). Several starting points are tried when the first does not converge (cold
-//! start only). A warm start from a neighbour takes chord steps with the neighbour's
+//! start only). Once a step is in Newton's region (it cut the largest residual tenfold)
+//! a run ends with chord steps on that step's Jacobian ([`endgame`]), each one plain
+//! evaluation. A warm start from a neighbour takes chord steps with the neighbour's
 //! exact Jacobian first ([`solve_from`]).
 
 use super::{Problem, RESIDUALS, Residual, TrimPoint, TrimStatus, TrimVariable};
@@ -27,6 +29,9 @@ pub struct Options {
     pub tolerance: f64,
     /// Iteration limit per start.
     pub max_iterations: usize,
+    /// Whether a cold run ends with chord steps once in Newton's region ([`endgame`]);
+    /// off, every step takes a fresh Jacobian (for comparison).
+    pub endgame: bool,
 }
 
 impl Default for Options {
@@ -34,6 +39,7 @@ impl Default for Options {
         Options {
             tolerance: 1e-10,
             max_iterations: 100,
+            endgame: true,
         }
     }
 }
@@ -265,6 +271,8 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
         // to first order (a constrained minimum with the residuals not met)
         let stationary = free.is_empty() || gf.amax() <= 1e-13 * jf.amax() * r.norm();
         let mut improved = false;
+        let amax_before = r.amax();
+        let z_start = z.clone();
         if !stationary {
             let jtj = &jtf * &jf;
             let nf = free.len();
@@ -297,6 +305,29 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
                 }
                 lambda *= 10.0;
             }
+        }
+        // in Newton's region (the step cut the largest residual tenfold) the rest is taken
+        // by chord steps with this Jacobian, each one plain evaluation where another
+        // iteration needs a dual-number one
+        if improved
+            && opt.endgame
+            && mode == JacMode::Exact
+            && free.len() == n
+            && eqs.len() == n
+            && r.amax() <= ENDGAME_ENTER * amax_before
+            && r.amax() >= opt.tolerance
+            && endgame(
+                p,
+                ws,
+                (&j, &z_start, &kinked),
+                &mut z,
+                &mut r,
+                &mut cost,
+                &mut it,
+                opt,
+            )
+        {
+            stall = 0;
         }
         // holding a bound (every untrimmable point's end), one stalled step is enough: the
         // next stage's differences are what could still move it
@@ -332,6 +363,81 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
         status,
         cost,
     }
+}
+
+/// A Levenberg-Marquardt step that brings the largest scaled residual to at most this
+/// fraction of what it was is in Newton's region: the end game ([`endgame`]) follows.
+const ENDGAME_ENTER: f64 = 0.1;
+/// Each end-game step must bring the largest scaled residual to at most this fraction,
+/// else the iteration takes a fresh Jacobian (a dual-number evaluation costs several
+/// plain ones: 5 on the box wing, 10 on the f16).
+const ENDGAME_RATE: f64 = 0.1;
+
+/// The end game of a cold run: chord steps from `z` with the Jacobian `j` (scaled, square,
+/// every unknown free) of the step that got there, taken at `zj` with `kinked` its
+/// columns through a kink, on to [`CHORD_MARGIN`] of the tolerance. Near the solution a chord step contracts by about the relative change of
+/// the Jacobian since it was taken (the box wing's cruise from its first guess: two
+/// Levenberg-Marquardt steps to 1.6e-6, then 4 chord steps to 4e-15, where one more
+/// dual-number step would stop at 5e-11). Each step that lowers the
+/// cost is kept (`z`, `r`, `cost`, `it` updated); the end game stops at (and discards)
+/// one that does not, that contracts by less than [`ENDGAME_RATE`], that leaves the box,
+/// or that takes an unknown whose column met a kink across (or off) its value at `zj`,
+/// where the kink is: on the other side the mean of the one-sided slopes holds neither
+/// (an SDSA set's elevator table, kinked at the first guess's 0 and flat below it: a chord
+/// step from +0.003 took the elevator to -0.003, where it has no effect, and no start
+/// recovered). Returns whether any step was kept.
+#[allow(clippy::too_many_arguments)]
+fn endgame(
+    p: &Problem,
+    ws: &mut crate::model::Workspace,
+    (j, zj, kinked): (&DMatrix<f64>, &[f64], &[bool]),
+    z: &mut Vec<f64>,
+    r: &mut DVector<f64>,
+    cost: &mut f64,
+    it: &mut usize,
+    opt: &Options,
+) -> bool {
+    let eqs = p.equations();
+    let sc = p.scales();
+    let n = z.len();
+    let lu = j.clone().lu();
+    let inside = |z: &[f64]| {
+        (0..n).all(|k| !at_bound(p, k, z[k]) && z[k] >= p.bounds[k].0 && z[k] <= p.bounds[k].1)
+    };
+    let mut kept = false;
+    while r.amax() >= CHORD_MARGIN * opt.tolerance && *it < opt.max_iterations {
+        let Some(step) = lu.solve(&(-&*r)) else {
+            break;
+        };
+        let zn: Vec<f64> = z.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
+        let crosses = |k: usize| {
+            let (was, now) = (z[k] - zj[k], zn[k] - zj[k]);
+            if was == 0.0 {
+                now != 0.0
+            } else {
+                now == 0.0 || (was > 0.0) != (now > 0.0)
+            }
+        };
+        if !inside(&zn) || (0..n).any(|k| kinked.get(k).copied().unwrap_or(true) && crosses(k)) {
+            break;
+        }
+        let Some(rn) = scaled_residuals(p, ws, &zn, &eqs, &sc) else {
+            break;
+        };
+        let cn = rn.norm_squared();
+        // a step that does not contract fast is not kept: the chord's Jacobian no longer
+        // describes the model here (a kink crossed), and such a step can still lower the
+        // cost while it moves far (an SDSA set's elevator table, kinked at the trim's 0)
+        if cn >= *cost || rn.amax() > ENDGAME_RATE * r.amax() {
+            break;
+        }
+        *it += 1;
+        *z = zn;
+        *r = rn;
+        *cost = cn;
+        kept = true;
+    }
+    kept
 }
 
 /// Whether unknown `k` at `zk` is reported saturated (within 1e-9 of its range of a
@@ -616,6 +722,56 @@ mod tests {
     /// already the inside slope; on the c172x at 5000 ft, 185 ft/s it was zero, the
     /// case this is for: 18 -> 11 iterations from its first guess, `fq trim`.)
     const INSIDE_SLOPE: f64 = 3e-3;
+
+    /// The end game's chord steps against fresh Jacobians every step (Newton), from the
+    /// same first guesses: the box wing's cruise (12 880 m, Mach 0.76) and its climb at
+    /// 3° (9000 m, Mach 0.7). The end game goes on to [`CHORD_MARGIN`] of the tolerance
+    /// (measured 3.9e-15 at the cruise, where Newton at the default tolerance stops at
+    /// 5.3e-11, its unknowns 4.4e-10 of their range from the end game's); against Newton
+    /// held to that same 1e-13 the two trims agree to [`SAME_TRIM`] of each unknown's
+    /// range (measured 3.8e-14 at the cruise, 6.4e-14 in the climb).
+    const SAME_TRIM: f64 = 3e-13;
+
+    #[test]
+    fn the_end_game_reaches_the_newton_trim_and_below() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/boxwing.xml");
+        let ac = Aircraft::load(&path).unwrap();
+        let ctx = Context::new(&ac).unwrap();
+        let mut climb = TrimSpec::level(9_000.0, SpeedSpec::Mach(0.7));
+        climb.gamma = 3f64.to_radians();
+        for spec in [TrimSpec::level(12_880.0, SpeedSpec::Mach(0.76)), climb] {
+            let p = Problem::new(&ctx, spec).unwrap();
+            let on = Options::default();
+            let off = Options {
+                endgame: false,
+                tolerance: CHORD_MARGIN * on.tolerance,
+                ..Options::default()
+            };
+            let (a, b) = (solve(&p, &on, None), solve(&p, &off, None));
+            assert!(a.converged() && b.converged());
+            let worst = |t: &TrimPoint| {
+                t.residuals
+                    .iter()
+                    .map(|r| r.scaled.abs())
+                    .fold(0.0, f64::max)
+            };
+            eprintln!(
+                "end game {} iterations, worst {:.1e}; Newton {} iterations, worst {:.1e}",
+                a.iterations,
+                worst(&a),
+                b.iterations,
+                worst(&b)
+            );
+            assert!(worst(&a) < CHORD_MARGIN * on.tolerance, "{}", worst(&a));
+            let mut d: f64 = 0.0;
+            for (k, (va, vb)) in a.variables.iter().zip(&b.variables).enumerate() {
+                let (lo, hi) = p.bounds[k];
+                d = d.max((va.value - vb.value).abs() / (hi - lo));
+            }
+            eprintln!("largest difference {d:.1e} of the range");
+            assert!(d < SAME_TRIM, "{d}");
+        }
+    }
 
     #[test]
     fn an_unknown_on_its_bound_takes_the_slope_inside_the_box() {
