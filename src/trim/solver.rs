@@ -32,9 +32,6 @@ pub struct Options {
     /// Whether a cold run ends with chord steps once in Newton's region ([`endgame`]);
     /// off, every step takes a fresh Jacobian (for comparison).
     pub endgame: bool,
-    /// Whether a later start that comes to where an earlier one ended unconverged ends
-    /// with it ([`SAME_END`]); off, every start runs all its stages (for comparison).
-    pub merge_ends: bool,
 }
 
 impl Default for Options {
@@ -43,7 +40,6 @@ impl Default for Options {
             tolerance: 1e-10,
             max_iterations: 100,
             endgame: true,
-            merge_ends: true,
         }
     }
 }
@@ -207,13 +203,7 @@ const STALL_STEPS: usize = 2;
 /// See [`STALL_STEPS`].
 const STALL_REL: f64 = 1e-6;
 
-fn run(
-    p: &Problem,
-    ws: &mut crate::model::Workspace,
-    z0: Vec<f64>,
-    opt: &Options,
-    ends: &[Vec<f64>],
-) -> Run {
+fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Options) -> Run {
     let eqs = p.equations();
     let sc = p.scales();
     let mut z = z0;
@@ -339,14 +329,6 @@ fn run(
         {
             stall = 0;
         }
-        // a later start that comes to where an earlier one ended unconverged, every stage
-        // tried there, ends with it: the untrimmable box wing at 14 000 m, 100 m/s, where
-        // all six starts end within 1e-7 of one point, each approaching it about sixfold a
-        // step (its last two stages are the costly ones, their columns by differences)
-        if opt.merge_ends && r.amax() >= opt.tolerance && ends.iter().any(|e| same_end(p, &z, e)) {
-            finished = true;
-            break;
-        }
         // holding a bound (every untrimmable point's end), one stalled step is enough: the
         // next stage's differences are what could still move it
         let held = free.len() < n;
@@ -456,18 +438,6 @@ fn endgame(
         kept = true;
     }
     kept
-}
-
-/// How near (each unknown, relative to its range) a run comes to where an earlier start
-/// ended unconverged before it ends there too ([`run`]).
-const SAME_END: f64 = 1e-5;
-
-/// Whether `z` lies within [`SAME_END`] of `end` in every unknown.
-fn same_end(p: &Problem, z: &[f64], end: &[f64]) -> bool {
-    z.iter()
-        .zip(end)
-        .zip(&p.bounds)
-        .all(|((a, b), (lo, hi))| (a - b).abs() <= SAME_END * (hi - lo))
 }
 
 /// Whether unknown `k` at `zk` is reported saturated (within 1e-9 of its range of a
@@ -598,12 +568,8 @@ pub fn solve(p: &Problem, opt: &Options, start: Option<Vec<f64>>) -> TrimPoint {
     };
     let mut best: Option<Run> = None;
     let mut total_it = 0;
-    let mut ends: Vec<Vec<f64>> = Vec::new();
     for z0 in starts {
-        let r = run(p, &mut ws, z0, opt, &ends);
-        if !matches!(r.status, TrimStatus::Converged) {
-            ends.push(r.z.clone());
-        }
+        let r = run(p, &mut ws, z0, opt);
         total_it += r.iterations;
         let done = matches!(r.status, TrimStatus::Converged);
         let better = match &best {
@@ -805,42 +771,6 @@ mod tests {
             eprintln!("largest difference {d:.1e} of the range");
             assert!(d < SAME_TRIM, "{d}");
         }
-    }
-
-    /// An untrimmable point (the box wing at 14 000 m, 100 m/s: below its speed for
-    /// level flight there, alpha, elevator and throttle end on their limits) with and
-    /// without later starts ending where an earlier one did: the same status and
-    /// saturated unknowns, the same end to [`SAME_FAILED_END`] of each unknown's range
-    /// (measured 9e-8: the starts' own ends differ by that much) and fewer iterations
-    /// (28 against 40).
-    const SAME_FAILED_END: f64 = 5e-7;
-
-    #[test]
-    fn later_starts_end_where_an_earlier_one_failed() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/boxwing.xml");
-        let ac = Aircraft::load(&path).unwrap();
-        let ctx = Context::new(&ac).unwrap();
-        let p = Problem::new(&ctx, TrimSpec::level(14_000.0, SpeedSpec::Tas(100.0))).unwrap();
-        let on = Options::default();
-        let off = Options {
-            merge_ends: false,
-            ..Options::default()
-        };
-        let (a, b) = (solve(&p, &on, None), solve(&p, &off, None));
-        eprintln!(
-            "{:?} after {}; {:?} after {}",
-            a.status, a.iterations, b.status, b.iterations
-        );
-        assert!(matches!(a.status, TrimStatus::Saturated { .. }));
-        assert_eq!(format!("{:?}", a.status), format!("{:?}", b.status));
-        assert!(a.iterations < b.iterations);
-        let mut d: f64 = 0.0;
-        for (k, (va, vb)) in a.variables.iter().zip(&b.variables).enumerate() {
-            let (lo, hi) = p.bounds[k];
-            d = d.max((va.value - vb.value).abs() / (hi - lo));
-        }
-        eprintln!("largest difference {d:.1e} of the range");
-        assert!(d < SAME_FAILED_END, "{d}");
     }
 
     #[test]
