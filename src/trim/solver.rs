@@ -15,7 +15,7 @@
 //! (there only the inside slope matters, and a clip in the model can make the exact one
 //! zero). Several starting points are tried when the first does not converge (cold
 //! start only). Once a step is in Newton's region (it cut the largest residual tenfold)
-//! a run ends with chord steps on that step's Jacobian ([`endgame`]), each one plain
+//! a run ends with chord steps on that step's Jacobian (`endgame`), each one plain
 //! evaluation. A warm start from a neighbour takes chord steps with the neighbour's
 //! exact Jacobian first ([`solve_from`]).
 
@@ -29,7 +29,7 @@ pub struct Options {
     pub tolerance: f64,
     /// Iteration limit per start.
     pub max_iterations: usize,
-    /// Whether a cold run ends with chord steps once in Newton's region ([`endgame`]);
+    /// Whether a cold run ends with chord steps once in Newton's region (`endgame`);
     /// off, every step takes a fresh Jacobian (for comparison).
     pub endgame: bool,
 }
