@@ -272,7 +272,8 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
         let stationary = free.is_empty() || gf.amax() <= 1e-13 * jf.amax() * r.norm();
         let mut improved = false;
         let amax_before = r.amax();
-        let z_start = z.clone();
+        // where this step starts (and its Jacobian was taken), kept when it is taken
+        let mut z_start: Option<Vec<f64>> = None;
         if !stationary {
             let jtj = &jtf * &jf;
             let nf = free.len();
@@ -294,7 +295,7 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
                     let cn = rn.norm_squared();
                     if cn < cost {
                         let rel = (cost - cn) / cost.max(1e-300);
-                        z = zn;
+                        z_start = Some(std::mem::replace(&mut z, zn));
                         r = rn;
                         cost = cn;
                         lambda = (lambda / 10.0).max(1e-12);
@@ -309,7 +310,7 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
         // in Newton's region (the step cut the largest residual tenfold) the rest is taken
         // by chord steps with this Jacobian, each one plain evaluation where another
         // iteration needs a dual-number one
-        if improved
+        if let Some(zj) = &z_start
             && opt.endgame
             && mode == JacMode::Exact
             && free.len() == n
@@ -319,7 +320,7 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
             && endgame(
                 p,
                 ws,
-                (&j, &z_start, &kinked),
+                (&j, zj, &kinked),
                 &mut z,
                 &mut r,
                 &mut cost,
@@ -375,11 +376,11 @@ const ENDGAME_RATE: f64 = 0.1;
 
 /// The end game of a cold run: chord steps from `z` with the Jacobian `j` (scaled, square,
 /// every unknown free) of the step that got there, taken at `zj` with `kinked` its
-/// columns through a kink, on to [`CHORD_MARGIN`] of the tolerance. Near the solution a chord step contracts by about the relative change of
-/// the Jacobian since it was taken (the box wing's cruise from its first guess: two
-/// Levenberg-Marquardt steps to 1.6e-6, then 4 chord steps to 4e-15, where one more
-/// dual-number step would stop at 5e-11). Each step that lowers the
-/// cost is kept (`z`, `r`, `cost`, `it` updated); the end game stops at (and discards)
+/// columns through a kink, on to [`CHORD_MARGIN`] of the tolerance. Near the solution a
+/// chord step contracts by about the relative change of the Jacobian since it was taken
+/// (the box wing's cruise from its first guess: two Levenberg-Marquardt steps to 1.6e-6,
+/// then 4 chord steps to 4e-15, where one more dual-number step would stop at 5e-11).
+/// Each step that lowers the cost is kept (`z`, `r`, `cost`, `it` updated); the end game stops at (and discards)
 /// one that does not, that contracts by less than [`ENDGAME_RATE`], that leaves the box,
 /// or that takes an unknown whose column met a kink across (or off) its value at `zj`,
 /// where the kink is: on the other side the mean of the one-sided slopes holds neither
@@ -401,9 +402,6 @@ fn endgame(
     let sc = p.scales();
     let n = z.len();
     let lu = j.clone().lu();
-    let inside = |z: &[f64]| {
-        (0..n).all(|k| !at_bound(p, k, z[k]) && z[k] >= p.bounds[k].0 && z[k] <= p.bounds[k].1)
-    };
     let mut kept = false;
     while r.amax() >= CHORD_MARGIN * opt.tolerance && *it < opt.max_iterations {
         let Some(step) = lu.solve(&(-&*r)) else {
@@ -418,7 +416,9 @@ fn endgame(
                 now == 0.0 || (was > 0.0) != (now > 0.0)
             }
         };
-        if !inside(&zn) || (0..n).any(|k| kinked.get(k).copied().unwrap_or(true) && crosses(k)) {
+        if !strictly_inside(p, &zn)
+            || (0..n).any(|k| kinked.get(k).copied().unwrap_or(true) && crosses(k))
+        {
             break;
         }
         let Some(rn) = scaled_residuals(p, ws, &zn, &eqs, &sc) else {
@@ -438,6 +438,14 @@ fn endgame(
         kept = true;
     }
     kept
+}
+
+/// Whether every unknown lies inside its box and off its bounds (by [`at_bound`]): where
+/// chord steps may go ([`chord`], [`endgame`]).
+fn strictly_inside(p: &Problem, z: &[f64]) -> bool {
+    z.iter()
+        .enumerate()
+        .all(|(k, &zk)| !at_bound(p, k, zk) && zk >= p.bounds[k].0 && zk <= p.bounds[k].1)
 }
 
 /// Whether unknown `k` at `zk` is reported saturated (within 1e-9 of its range of a
@@ -482,11 +490,8 @@ fn chord(
         return None;
     }
     let lu = j.lu();
-    let inside = |z: &[f64]| {
-        (0..n).all(|k| !at_bound(p, k, z[k]) && z[k] >= p.bounds[k].0 && z[k] <= p.bounds[k].1)
-    };
     let mut z = z0.to_vec();
-    if !inside(&z) {
+    if !strictly_inside(p, &z) {
         return None;
     }
     let mut r = scaled_residuals(p, ws, &z, &eqs, &sc)?;
@@ -495,7 +500,7 @@ fn chord(
     while r.amax() >= CHORD_MARGIN * opt.tolerance && it < CHORD_STEPS {
         let step = lu.solve(&(-&r))?;
         let zn: Vec<f64> = z.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
-        if !inside(&zn) {
+        if !strictly_inside(p, &zn) {
             return None;
         }
         let rn = scaled_residuals(p, ws, &zn, &eqs, &sc)?;
