@@ -13,8 +13,8 @@
 //! (their effect on a trim is of the order V²/(R·g) ≈ 0.1 %).
 
 use crate::atmosphere;
-use crate::dual::Scalar;
-use crate::model::{AirState, Controls, Evaluation, FlightModel, Workspace};
+use crate::dual::{Scalar, Tangent};
+use crate::model::{AirState, Controls, Evaluation, FlightModel, SteadyLoad, Workspace};
 use nalgebra::{Matrix3, Vector3};
 
 /// Number of states.
@@ -241,11 +241,49 @@ pub fn derivative(
     gust_body: [f64; 3],
 ) -> (StateVec, Evaluation) {
     let s = air_state(x, gust_body, alpha_dot, beta_dot);
+    if ws.steady {
+        let (f, m) = steady_load_s(&ctx.body, ctx.gravity, x);
+        ws.steady_load = Some(SteadyLoad {
+            force: f.map(Tangent::cst),
+            moment: m.map(Tangent::cst),
+        });
+    }
     let ev = ctx.model.evaluate(ws, &s, u);
     (
         rigid_body(&ctx.body, ctx.gravity, x, ev.force(), ev.moment()),
         ev,
     )
+}
+
+/// The force and moment (body axes, about the CG; N and N·m) under which the
+/// rigid-body equations ([`rigid_body_s`]) hold state `x` steady: u̇ = v̇ = ẇ = 0 and
+/// ṗ = q̇ = ṙ = 0. What a trimmed model's forces are, and what [`Workspace::steady`]
+/// evaluations feed an FCS that reads accelerations.
+pub fn steady_load_s<S: Scalar>(
+    body: &RigidBody,
+    gravity: Gravity,
+    x: &[S; N_STATES],
+) -> ([S; 3], [S; 3]) {
+    let (u, v, w) = (x[idx::U], x[idx::V], x[idx::W]);
+    let (p, q, r) = (x[idx::P], x[idx::Q], x[idx::R]);
+    let (sphi, cphi) = (x[idx::PHI].sin(), x[idx::PHI].cos());
+    let (sth, cth) = (x[idx::THETA].sin(), x[idx::THETA].cos());
+    let m = body.mass;
+    let g = gravity_s(gravity, x[idx::H]);
+    let force = [
+        (q * w - r * v + g * sth) * m,
+        (r * u - p * w - g * sphi * cth) * m,
+        (p * v - q * u - g * cphi * cth) * m,
+    ];
+    let om = [p, q, r];
+    let ii = |i: usize, j: usize| body.inertia[(i, j)];
+    let h: [S; 3] = std::array::from_fn(|i| om[0] * ii(i, 0) + om[1] * ii(i, 1) + om[2] * ii(i, 2));
+    let moment = [
+        om[1] * h[2] - om[2] * h[1],
+        om[2] * h[0] - om[0] * h[2],
+        om[0] * h[1] - om[1] * h[0],
+    ];
+    (force, moment)
 }
 
 /// The rigid-body state derivative under applied force and moment (body axes, about the CG).
@@ -420,9 +458,6 @@ pub fn jacobian(ctx: &Context, ws: &mut Workspace, x: &StateVec, u: &Controls) -
         ],
         air: atmosphere::isa_s(altitude),
     };
-    crate::dual::take_kinks();
-    let ev = ctx.model.evaluate_dual(ws, &s, u)?;
-    let kinked = crate::dual::take_kinks();
     let mut xs = x.map(Tangent::cst);
     for (k, l) in [
         (idx::U, lane::UVW),
@@ -438,6 +473,13 @@ pub fn jacobian(ctx: &Context, ws: &mut Workspace, x: &StateVec, u: &Controls) -
     ] {
         xs[k] = var(k, l);
     }
+    if ws.steady {
+        let (force, moment) = steady_load_s(&ctx.body, ctx.gravity, &xs);
+        ws.steady_load = Some(SteadyLoad { force, moment });
+    }
+    crate::dual::take_kinks();
+    let ev = ctx.model.evaluate_dual(ws, &s, u)?;
+    let kinked = crate::dual::take_kinks();
     let (f, m) = (ev.force(), ev.moment());
     let xd = rigid_body_s(&ctx.body, ctx.gravity, &xs, f, m);
     let state_lane = |j: usize| match j {

@@ -6,7 +6,7 @@
 //! writes nothing a force reads, so the values must be the same, not merely close).
 mod common;
 use fq::eom::{Context, derivative, jacobian};
-use fq::model::Aircraft;
+use fq::model::{Aircraft, FlightModel};
 use fq::trim::{TrimSpec, trim};
 use fq::units::{FT, SpeedSpec};
 
@@ -114,5 +114,98 @@ fn a_statement_overwriting_an_input_is_rerun_by_the_cut_passes() {
     off[2] += 2.0;
     for x in [t.state, off] {
         same_both_ways(&ctx, &x, &t.controls, "tiny with a load-factor term");
+    }
+}
+
+/// The largest difference of two trims' unknowns, as a fraction of each unknown's range.
+fn worst_unknown(a: &fq::trim::TrimPoint, b: &fq::trim::TrimPoint) -> f64 {
+    a.variables
+        .iter()
+        .zip(&b.variables)
+        .map(|(p, q)| (p.value - q.value).abs() / (p.max - p.min))
+        .fold(0.0, f64::max)
+}
+
+/// The trim of a model whose FCS reads accelerations evaluates it as at a steady state
+/// (`Workspace::steady`: the accelerations of the load that holds the state steady, one
+/// pass) instead of solving the fixed point in every evaluation (five passes on the f16).
+/// It must reach the trim the fixed point reaches (`solver::Options::steady` off), and
+/// there the two evaluations must agree; off the trim they differ, or the comparison
+/// would check nothing.
+///
+/// Measured (2026-12-24): the f16's unknowns agree to 5.6e-17 of their ranges or closer
+/// (the rounding of the solution) and the Camel's to 3.1e-15 (its engine's balance is
+/// solved again in every pass of the fixed point), and at the trim the steady and fixed-point forces are the
+/// same to the bit but for the side force, near zero, whose last bits differ (3.3e-26 of
+/// the largest force); tolerances SAME_TRIM and SAME_FORCE are several times those. Off
+/// the trim (w + 4 m/s) the f16's differ by 4-5e-4; the Camel's accelerations feed
+/// nothing there, so only its trim is compared.
+#[test]
+#[cfg_attr(
+    fq_no_jsbsim,
+    ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
+)]
+fn steady_trims_reach_the_fixed_point_trim() {
+    use fq::trim::Problem;
+    use fq::trim::solver::{Options, solve};
+    const SAME_TRIM: f64 = 1e-14;
+    const SAME_FORCE: f64 = 1e-24;
+    let Some(root) = common::jsbsim_root_or_skip("accel_fixed_point") else {
+        return;
+    };
+    let mut climb = TrimSpec::level(20_000.0 * FT, SpeedSpec::Mach(0.70));
+    climb.gamma = 5f64.to_radians();
+    let cases = [
+        ("f16", TrimSpec::level(20_000.0 * FT, SpeedSpec::Mach(0.70))),
+        ("f16", climb),
+        ("f16", TrimSpec::level(30_000.0 * FT, SpeedSpec::Mach(0.85))),
+        (
+            "Camel",
+            TrimSpec::level(3_000.0 * FT, SpeedSpec::Cas(70.0 * fq::units::KT)),
+        ),
+    ];
+    for (name, spec) in cases {
+        let ac = Aircraft::load(&root.join(format!("aircraft/{name}/{name}.xml"))).unwrap();
+        assert!(ac.steady_evaluations(), "{name}: no steady evaluations");
+        let ctx = common::jsbsim_context(&ac);
+        let what = format!("{name} {:.0} m {:?}", spec.altitude, spec.speed);
+        let p = Problem::new(&ctx, spec).unwrap();
+        let steady = solve(&p, &Options::default(), None);
+        let fixed = solve(
+            &p,
+            &Options {
+                steady: false,
+                ..Options::default()
+            },
+            None,
+        );
+        assert!(steady.converged() && fixed.converged(), "{what}");
+        let d = worst_unknown(&steady, &fixed);
+        assert!(d < SAME_TRIM, "{what}: unknowns differ by {d:e} of range");
+        // at the trim the steady evaluation is the model's own; off it, it is not
+        let force = |x: &fq::eom::StateVec, on: bool| {
+            let mut ws = ctx.model.workspace();
+            ws.steady = on;
+            derivative(&ctx, &mut ws, x, &steady.controls, 0.0, 0.0, [0.0; 3])
+                .1
+                .force()
+        };
+        let gap = |x: &fq::eom::StateVec| {
+            let (a, b) = (force(x, true), force(x, false));
+            let size = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            (0..3).map(|i| (a[i] - b[i]).abs()).fold(0.0, f64::max) / size
+        };
+        let at = gap(&steady.state);
+        assert!(
+            at < SAME_FORCE,
+            "{what}: steady and fixed-point forces differ by {at:e}"
+        );
+        let mut off = steady.state;
+        off[2] += 4.0; // w, m/s: about 2 degrees of angle of attack
+        let away = gap(&off);
+        if name == "f16" {
+            assert!(away > 1e-5, "{what}: off the trim only {away:e}");
+        }
+        eprintln!("{what}: unknowns {d:.2e}, forces at the trim {at:.2e}, off it {away:.2e}");
     }
 }

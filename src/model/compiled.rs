@@ -4,7 +4,7 @@ use super::mass::{LB_TO_SLUG, M3, MassModel, structural_to_body};
 use super::program::{Op, Registry, run};
 use super::propulsion::{Engine, EngineAir};
 use super::table::Table;
-use super::{AirState, Controls, Evaluation, MassProperties, Workspace};
+use super::{AirState, Controls, Evaluation, MassProperties, SteadyLoad, Workspace};
 use crate::dual::{LANES, Scalar, Tangent, lane};
 use crate::units::{FT, IN, LBF, LBM, PSF, SLUG};
 
@@ -265,6 +265,10 @@ pub struct Compiled {
     pub held: Vec<usize>,
     /// Whether any statement reads accelerations (fixed-point passes).
     pub reads_accel: bool,
+    /// Whether a statement reads a property written at or after it in a pass, so that
+    /// the fixed point's passes also carry values from one pass to the next (then a
+    /// [`super::Workspace::steady_load`] evaluation still solves the fixed point).
+    pub back_reads: bool,
     /// EYEPOINT, structural inches.
     pub eye_in: [f64; 3],
     /// The pilot command properties the model reads.
@@ -849,6 +853,16 @@ impl Compiled {
             fcs: ws.fcs_on.then_some(ws.fcs_states.as_slice()),
             fcs_seed: None,
         };
+        if let Some(load) = self.steady_load(ws.steady, ws.steady_load.as_ref()) {
+            // a steady state: the accelerations are the load's, one pass
+            let acc = self.accelerations_of(
+                load.force.map(|t| t.v),
+                load.moment.map(|t| t.v),
+                s,
+                sc.earth_rate,
+            );
+            return (self.evaluate_once(&mut sc, s, &ctl, &k, &acc, false), acc);
+        }
         let mut acc = [0.0; 9];
         let mut ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, false);
         if self.reads_accel {
@@ -896,8 +910,11 @@ impl Compiled {
         s: &AirState<Tangent>,
         c: &Controls,
     ) -> Option<Evaluation<Tangent>> {
+        let steady = self
+            .steady_load(ws.steady, ws.steady_load.as_ref())
+            .copied();
         let mut acc_f = [0.0; 9];
-        if self.reads_accel {
+        if self.reads_accel && steady.is_none() {
             let s0 = s.re();
             acc_f = self.evaluate_f64(ws, &s0, c).1;
         }
@@ -922,7 +939,7 @@ impl Compiled {
         };
         let mut dvalues = std::mem::take(&mut ws.dvalues);
         let mut dstack = std::mem::take(&mut ws.dstack);
-        if self.reads_accel {
+        if self.reads_accel && steady.is_none() {
             // the f64 passes carry every value from one pass to the next (a statement may
             // read a value a later one writes): start where they ended
             dvalues.clear();
@@ -941,6 +958,14 @@ impl Compiled {
             fcs: ws.fcs_on.then_some(ws.fcs_states.as_slice()),
             fcs_seed: seed,
         };
+        if let Some(load) = steady {
+            // a steady state: the accelerations are the load's (with its tangents), one pass
+            let acc = self.accelerations_of(load.force, load.moment, s, sc.earth_rate);
+            let ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, false);
+            ws.dvalues = dvalues;
+            ws.dstack = dstack;
+            return Some(ev);
+        }
         let mut acc = acc_f.map(Tangent::cst);
         let mut ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, false);
         let mut settled = !self.reads_accel;
@@ -1058,13 +1083,25 @@ impl Compiled {
         s: &AirState<S>,
         earth_ned: [f64; 3],
     ) -> [S; 9] {
+        self.accelerations_of(ev.force(), ev.moment(), s, earth_ned)
+    }
+
+    /// Pilot and CG accelerations under body force `force` (N) and moment `moment`
+    /// (N·m, about the CG).
+    fn accelerations_of<S: Scalar>(
+        &self,
+        force: [S; 3],
+        moment: [S; 3],
+        s: &AirState<S>,
+        earth_ned: [f64; 3],
+    ) -> [S; 9] {
         let g = crate::units::G0 / FT;
         let m = self.weight_lbs * LB_TO_SLUG;
         if m <= 0.0 {
             return [S::cst(0.0); 9];
         }
-        let f = ev.force().map(|v| v / LBF);
-        let mo = ev.moment().map(|v| v / (LBF * FT));
+        let f = force.map(|v| v / LBF);
+        let mo = moment.map(|v| v / (LBF * FT));
         let a = f.map(|v| v / m);
         // Euler's equations in inertial rates: J ω̇ = M − ω × Jω
         let we = mtv_t(s.euler, earth_ned.map(S::cst));
@@ -1095,6 +1132,19 @@ impl Compiled {
             ap[1],
             ap[2],
         ]
+    }
+
+    /// The load a steady evaluation reads its accelerations from: `load` when the
+    /// workspace asks for one (`steady`), the FCS reads accelerations and one pass is
+    /// the whole fixed point's function (no value carried between passes).
+    fn steady_load<'a>(
+        &self,
+        steady: bool,
+        load: Option<&'a SteadyLoad>,
+    ) -> Option<&'a SteadyLoad> {
+        (steady && self.reads_accel && !self.back_reads)
+            .then_some(load)
+            .flatten()
     }
 
     /// Whether a fixed-point pass after the first may run the cut programs

@@ -77,6 +77,13 @@ pub trait FlightModel: Send + Sync + std::fmt::Debug {
     /// After [`FlightModel::evaluate_dual`] with [`Workspace::fcs_on`]: each FCS state's
     /// derivative with its tangent.
     fn fcs_rates_dual(&self, _ws: &Workspace, _out: &mut [Tangent]) {}
+    /// Whether [`Workspace::steady`] changes how the model evaluates: it solves a fixed
+    /// point per evaluation (an FCS that reads accelerations) that a steady state's
+    /// known load replaces. False by default; the trim sets the workspace steady only
+    /// when this is true.
+    fn steady_evaluations(&self) -> bool {
+        false
+    }
     /// Number of engines.
     fn n_engines(&self) -> usize {
         self.engines().len()
@@ -128,6 +135,9 @@ impl FlightModel for super::Aircraft {
     }
     fn fcs_states(&self) -> &[FcsState] {
         super::Aircraft::fcs_states(self)
+    }
+    fn steady_evaluations(&self) -> bool {
+        self.model.reads_accel && !self.model.back_reads
     }
     fn fcs_steady(&self, ws: &Workspace, out: &mut [f64]) {
         self.model.fcs_steady(&ws.values, out);

@@ -271,6 +271,18 @@ pub struct Aircraft {
     model: Compiled,
 }
 
+/// The force and moment that hold a state steady ([`Workspace::steady_load`]): those
+/// for which the rigid-body equations give u̇ = v̇ = ẇ = ṗ = q̇ = ṙ = 0. Body axes, about
+/// the CG; N and N·m, each with its tangent along the [`crate::dual::lane`]s of the
+/// state (zero for an evaluation on `f64`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteadyLoad {
+    /// Force, N.
+    pub force: [crate::dual::Tangent; 3],
+    /// Moment, N·m.
+    pub moment: [crate::dual::Tangent; 3],
+}
+
 /// Scratch space for evaluations (the property value array).
 #[derive(Debug, Clone, Default)]
 pub struct Workspace {
@@ -300,6 +312,20 @@ pub struct Workspace {
     /// tangent lane `l` (l < [`crate::dual::LANES`]) instead of the controls their lanes
     /// (the caller passes a constant air state): the derivatives along the filter states.
     pub fcs_seed: Option<usize>,
+    /// Evaluate as at a steady state (the trim's evaluations; off by default): an FCS
+    /// that reads accelerations (load factor, pilot accelerations) reads those of
+    /// [`Workspace::steady_load`], the force and moment that hold the evaluated state
+    /// steady, in one pass, instead of the fixed point where they are the computed
+    /// forces'. Where the state is steady (a trim) the two agree: the computed forces
+    /// are then that load. [`crate::eom`] sets the load from the state on every
+    /// evaluation while this is on. No effect on a model whose FCS reads no
+    /// acceleration, or whose passes carry values from one to the next
+    /// (`Compiled::back_reads`).
+    pub steady: bool,
+    /// The force (N) and moment (N·m, about the CG) in body axes that hold the state of
+    /// the next evaluation steady, with their tangents for a dual-number evaluation;
+    /// read only with [`Workspace::steady`] (set by [`crate::eom`]).
+    pub steady_load: Option<SteadyLoad>,
     /// Extra inputs written after the built-in ones on every evaluation
     /// (property index, value); see [`Aircraft::set_input`].
     extra: Vec<(usize, f64)>,
@@ -345,6 +371,8 @@ impl Aircraft {
             fcs_on: false,
             fcs_states: vec![0.0; self.model.filters.len()],
             fcs_seed: None,
+            steady: false,
+            steady_load: None,
             extra: Vec::new(),
             stack: Vec::with_capacity(self.model.max_depth + 8),
             dvalues: Vec::new(),

@@ -17,7 +17,10 @@
 //! start only). Once a step is in Newton's region (it cut the largest residual tenfold)
 //! a run ends with chord steps on that step's Jacobian (`endgame`), each one plain
 //! evaluation. A warm start from a neighbour takes chord steps with the neighbour's
-//! exact Jacobian first ([`solve_from`]).
+//! exact Jacobian first ([`solve_from`]). A model whose FCS reads accelerations is
+//! evaluated as at a steady state (`Options::steady`): the accelerations are those of the
+//! load that holds the state steady, in one pass, where its own evaluation solves a fixed
+//! point; the result is confirmed with the model's own evaluation (`confirm`).
 
 use super::{Problem, RESIDUALS, Residual, TrimPoint, TrimStatus, TrimVariable};
 use nalgebra::{DMatrix, DVector};
@@ -32,6 +35,11 @@ pub struct Options {
     /// Whether a cold run ends with chord steps once in Newton's region (`endgame`);
     /// off, every step takes a fresh Jacobian (for comparison).
     pub endgame: bool,
+    /// Whether the runs evaluate the model as at a steady state where it has such
+    /// evaluations ([`crate::model::FlightModel::steady_evaluations`]; see `workspace`):
+    /// an FCS that reads accelerations reads the steady load's in one pass. Off, every
+    /// evaluation solves the model's fixed point (for comparison).
+    pub steady: bool,
 }
 
 impl Default for Options {
@@ -40,6 +48,7 @@ impl Default for Options {
             tolerance: 1e-10,
             max_iterations: 100,
             endgame: true,
+            steady: true,
         }
     }
 }
@@ -540,9 +549,10 @@ pub fn solve_from(
     if let Some(cols) = chord_cols
         && p.ctx.jacobian == crate::eom::JacobianMethod::Exact
     {
-        let mut ws = p.ctx.model.workspace();
+        let mut ws = workspace(p, opt);
         if let Some(run) = chord(p, &mut ws, &z0, cols, opt) {
-            let it = run.iterations;
+            let mut it = run.iterations;
+            let run = confirm(p, &mut ws, run, &mut it, opt);
             return finish(p, &mut ws, run, it, opt);
         }
     }
@@ -551,7 +561,7 @@ pub fn solve_from(
 
 /// Solve a trim problem from `start` (warm) or from a set of automatic guesses (cold).
 pub fn solve(p: &Problem, opt: &Options, start: Option<Vec<f64>>) -> TrimPoint {
-    let mut ws = p.ctx.model.workspace();
+    let mut ws = workspace(p, opt);
     let starts: Vec<Vec<f64>> = match start {
         Some(z) => vec![z],
         None => {
@@ -594,7 +604,49 @@ pub fn solve(p: &Problem, opt: &Options, start: Option<Vec<f64>>) -> TrimPoint {
         status: TrimStatus::NonFinite,
         cost: f64::INFINITY,
     });
+    let best = confirm(p, &mut ws, best, &mut total_it, opt);
     finish(p, &mut ws, best, total_it, opt)
+}
+
+/// The solver's workspace: steady evaluations ([`crate::model::Workspace::steady`]) when
+/// the model has them. An FCS that reads accelerations then reads those of the load that
+/// holds the state steady, in one pass, where the model's own evaluation solves for the
+/// accelerations of its forces by a fixed point (the f16's g-load loop: five passes).
+/// The residuals vanish at the same points: where they do, the forces are that load.
+fn workspace(p: &Problem, opt: &Options) -> crate::model::Workspace {
+    let mut ws = p.ctx.model.workspace();
+    ws.steady = opt.steady && p.ctx.model.steady_evaluations();
+    ws
+}
+
+/// A run made with steady evaluations, confirmed with the model's own: the workspace
+/// leaves steady mode, and a run that converged but whose residuals the model's own
+/// evaluation does not hold to the tolerance goes on from its end with them (the
+/// iterations added to `total`). The trims of the fleet confirm at once: the two
+/// evaluations agree to the rounding of the fixed point's tolerance there.
+fn confirm(
+    p: &Problem,
+    ws: &mut crate::model::Workspace,
+    r: Run,
+    total: &mut usize,
+    opt: &Options,
+) -> Run {
+    if !ws.steady {
+        return r;
+    }
+    ws.steady = false;
+    ws.steady_load = None;
+    if !matches!(r.status, TrimStatus::Converged) {
+        return r;
+    }
+    let (eqs, sc) = (p.equations(), p.scales());
+    let held = scaled_residuals(p, ws, &r.z, &eqs, &sc).is_some_and(|v| v.amax() < opt.tolerance);
+    if held {
+        return r;
+    }
+    let again = run(p, ws, r.z, opt);
+    *total += again.iterations;
+    again
 }
 
 fn finish(

@@ -24,6 +24,12 @@ pub(super) struct Schedule {
     /// Phases 0 and 1 cut to the statements an acceleration-fixed-point pass after the
     /// first must rerun (see [`accel_slice`]).
     pub accel_ops: [Vec<Op>; 2],
+    /// Whether a statement reads a property written at or after it in a pass (an
+    /// algebraic loop broken in file order, or an engine output read before the
+    /// engines): passes of the acceleration fixed point then carry that value from one
+    /// pass to the next (see [`accel_slice`]). Only computed when the FCS reads
+    /// accelerations (false otherwise).
+    pub back_reads: bool,
     /// The properties the statements of phases 0 to 2 and the engines write, sorted.
     pub targets: Vec<usize>,
 }
@@ -166,7 +172,7 @@ pub(super) fn schedule(
         .map(|x| x.0)
         .collect();
     let inputs: HashSet<usize> = inputs.iter().map(|x| x.0).collect();
-    let rerun = accel_slice(
+    let (rerun, back_reads) = accel_slice(
         b,
         &order,
         &reads,
@@ -227,6 +233,7 @@ pub(super) fn schedule(
         clsq_passes,
         phase2_axis,
         accel_ops,
+        back_reads,
         targets,
     }
 }
@@ -254,7 +261,9 @@ pub(super) fn engine_reads(e: &Engine) -> Vec<usize> {
 /// pass's); and every writer of a property one rerun statement writes is rerun, so
 /// that the writes keep their order, as is every statement that overwrites an input (the
 /// pass sets the inputs first). Engines (between phases 0 and 1) and phase 2
-/// (the cl-squared part, iterated within a pass) are always rerun.
+/// (the cl-squared part, iterated within a pass) are always rerun. Also whether any
+/// run statement reads a property written at or after it in the pass (the second pass
+/// then reads the first's value where the first read the initial one).
 #[allow(clippy::too_many_arguments)]
 fn accel_slice(
     b: &Builder,
@@ -266,11 +275,11 @@ fn accel_slice(
     engine_out: &HashSet<usize>,
     accel_inputs: &HashSet<usize>,
     inputs: &HashSet<usize>,
-) -> Vec<bool> {
+) -> (Vec<bool>, bool) {
     let n = b.stmts.len();
     if accel_inputs.is_empty() {
         // no fixed point: one pass, nothing to cut
-        return vec![false; n];
+        return (vec![false; n], false);
     }
     // the rank of each run statement in a pass: phase 0, the engines, phase 1, phase 2
     let mut run: Vec<usize> = order.iter().copied().filter(|&k| needed[k]).collect();
@@ -292,6 +301,11 @@ fn accel_slice(
         let e = last_write.entry(p).or_insert(0);
         *e = (*e).max(engine_rank);
     }
+    let back_reads = run.iter().any(|&k| {
+        reads[k]
+            .iter()
+            .any(|p| last_write.get(p).is_some_and(|&w| w >= rank[k]))
+    });
     let engine_inputs: HashSet<usize> = engines.iter().flat_map(engine_reads).collect();
     let mut rerun = vec![false; n];
     let mut changed_props: HashSet<usize> = accel_inputs.clone();
@@ -334,5 +348,5 @@ fn accel_slice(
             break;
         }
     }
-    rerun
+    (rerun, back_reads)
 }
