@@ -21,7 +21,11 @@
 //! The mean rule is not compositional (sign(x)·f(|x|) at x = 0 is odd with slope f′(0),
 //! but the means give 0), so every kink or jump met exactly at the point also records the
 //! [`Tangent`] lanes that move across it ([`take_kinks`]); the linearisation takes those
-//! columns by finite differences.
+//! columns by finite differences, or, where only kinks (no jumps) lie on the point, by
+//! a one-sided evaluation ([`OneSided`]): each lane takes, at every kink, the branch
+//! its own direction moves into, so that a lane seeded +e and one seeded −e give the
+//! two one-sided directional derivatives exactly, compositions included, and their
+//! half difference is the limit central differences converge to.
 
 use std::fmt::Debug;
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -104,6 +108,34 @@ pub trait Scalar:
     /// Record that the evaluation met a kink or jump at `self`'s value: the lanes along
     /// which `self` moves are not differentiable there ([`take_kinks`]).
     fn mark_kink(self) {}
+    /// Record that the evaluation met a jump (a discontinuity) at `self`'s value: a kink
+    /// for [`take_kinks`], and for [`take_jumps`] a lane no one-sided derivative serves.
+    fn mark_jump(self) {
+        self.mark_kink();
+    }
+    /// The value `f` of a piecewise-linear function of `keys` on a breakpoint, whose
+    /// slopes are `left` below and `right` above it in each key: the mean slopes, or in a
+    /// [`OneSided`] evaluation, per lane the slope on the side that lane moves each key to.
+    fn chain_n_sided(f: f64, left: &[f64], right: &[f64], keys: &[Self]) -> Self {
+        let n = left.len().min(right.len()).min(8);
+        let mut g = [0.0f64; 8];
+        for i in 0..n {
+            g[i] = 0.5 * (left[i] + right[i]);
+        }
+        Self::chain_n(f, &g[..n], keys)
+    }
+    /// A switch between branches `b` and `c` of equal value on its kink, where the
+    /// switching function `along` is zero: `b` is taken where `along` > 0 if `pos_b`, and
+    /// where `along` < 0 if `neg_b` (else `c`); `sel_b` says whether `b` is the branch
+    /// taken at the point.
+    /// The mean of the two branches' derivatives along the lanes that move `along`
+    /// ([`Scalar::mean_tangent`]), or in a [`OneSided`] evaluation the branch each lane
+    /// moves into.
+    fn switch_sided(b: Self, c: Self, sel_b: bool, along: Self, pos_b: bool, neg_b: bool) -> Self {
+        let _ = (pos_b, neg_b);
+        let (sel, other) = if sel_b { (b, c) } else { (c, b) };
+        sel.mean_tangent(other, along)
+    }
     /// |self|, by branch (derivative +1 at 0).
     #[inline]
     fn abs(self) -> Self {
@@ -266,6 +298,47 @@ pub mod lane {
 
 thread_local! {
     static KINKS: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+    static JUMPS: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+    static ONE_SIDED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Add `mask` to the record [`take_kinks`] returns (a caller that took it aside).
+pub fn restore_kinks(mask: u32) {
+    KINKS.with(|c| c.set(c.get() | mask));
+}
+
+/// The lanes along which the evaluations on this thread met a jump (a discontinuity,
+/// not a kink) exactly at the point since the last call, and reset: no one-sided
+/// derivative serves them ([`OneSided`]).
+pub fn take_jumps() -> u32 {
+    JUMPS.with(|c| c.replace(0))
+}
+
+/// While alive, dual-number evaluations on this thread differentiate one-sidedly: on a
+/// kink (`abs` at 0, a `min`/`max` tie, a value on a `clamp` bound, a table breakpoint,
+/// a continuous switch) each lane takes the derivative of the branch its own tangent
+/// moves into, instead of the mean of the branches'. A lane seeded with direction +e
+/// then carries the one-sided directional derivative f′(x; e), one seeded −e carries
+/// f′(x; −e), and (f′(x; e) − f′(x; −e))/2 is the limit central differences converge
+/// to, exactly, through any composition of kinks (sign(x)·f(|x|) included). Jumps have
+/// no such derivative: they are recorded ([`take_jumps`]) for the caller to difference.
+pub struct OneSided(bool);
+
+impl OneSided {
+    /// Switch one-sided differentiation on (until dropped).
+    pub fn on() -> OneSided {
+        OneSided(ONE_SIDED.with(|c| c.replace(true)))
+    }
+}
+
+impl Drop for OneSided {
+    fn drop(&mut self) {
+        ONE_SIDED.with(|c| c.set(self.0));
+    }
+}
+
+fn one_sided() -> bool {
+    ONE_SIDED.with(|c| c.get())
 }
 
 /// The [`Tangent`] lanes (bit i for lane i) along which the evaluations on this thread
@@ -527,6 +600,12 @@ impl<const N: usize> Scalar for Dual<N> {
             -self
         } else {
             self.mark_kink();
+            if one_sided() {
+                return Dual {
+                    v: self.v.abs(),
+                    d: self.d.map(f64::abs),
+                };
+            }
             self.scale(self.v.abs(), 0.0)
         }
     }
@@ -538,9 +617,16 @@ impl<const N: usize> Scalar for Dual<N> {
             self
         } else {
             (self - y).mark_kink();
+            let os = one_sided();
             Dual {
                 v: self.v,
-                d: std::array::from_fn(|i| 0.5 * (self.d[i] + y.d[i])),
+                d: std::array::from_fn(|i| {
+                    if os {
+                        self.d[i].min(y.d[i])
+                    } else {
+                        0.5 * (self.d[i] + y.d[i])
+                    }
+                }),
             }
         }
     }
@@ -552,18 +638,32 @@ impl<const N: usize> Scalar for Dual<N> {
             self
         } else {
             (self - y).mark_kink();
+            let os = one_sided();
             Dual {
                 v: self.v,
-                d: std::array::from_fn(|i| 0.5 * (self.d[i] + y.d[i])),
+                d: std::array::from_fn(|i| {
+                    if os {
+                        self.d[i].max(y.d[i])
+                    } else {
+                        0.5 * (self.d[i] + y.d[i])
+                    }
+                }),
             }
         }
     }
     /// On a bound the mean of the derivatives of the bound and of `self`.
     #[allow(clippy::float_cmp)] // exactly on a bound is the kink
     fn clamp_s(self, lo: Self, hi: Self) -> Self {
-        let mean = |b: Self| Dual {
+        // on a bound: the mean of the bound's and self's derivatives, or one-sidedly the
+        // larger on the lower bound (max(self, lo) there) and the smaller on the upper
+        let os = one_sided();
+        let on = |b: Self, low: bool| Dual {
             v: b.v,
-            d: std::array::from_fn(|i| 0.5 * (self.d[i] + b.d[i])),
+            d: std::array::from_fn(|i| match (os, low) {
+                (false, _) => 0.5 * (self.d[i] + b.d[i]),
+                (true, true) => self.d[i].max(b.d[i]),
+                (true, false) => self.d[i].min(b.d[i]),
+            }),
         };
         if self.v < lo.v {
             lo
@@ -571,10 +671,10 @@ impl<const N: usize> Scalar for Dual<N> {
             hi
         } else if self.v == lo.v {
             (self - lo).mark_kink();
-            mean(lo)
+            on(lo, true)
         } else if self.v == hi.v {
             (self - hi).mark_kink();
-            mean(hi)
+            on(hi, false)
         } else {
             self
         }
@@ -590,6 +690,59 @@ impl<const N: usize> Scalar for Dual<N> {
             if m != 0 {
                 KINKS.with(|c| c.set(c.get() | m));
             }
+        }
+    }
+    fn mark_jump(self) {
+        self.mark_kink();
+        if N == LANES {
+            let mut m = 0u32;
+            for (i, d) in self.d.iter().enumerate().take(32) {
+                if *d != 0.0 {
+                    m |= 1 << i;
+                }
+            }
+            if m != 0 {
+                JUMPS.with(|c| c.set(c.get() | m));
+            }
+        }
+    }
+    fn chain_n_sided(f: f64, left: &[f64], right: &[f64], keys: &[Self]) -> Self {
+        if !one_sided() {
+            let n = left.len().min(right.len()).min(8);
+            let mut g = [0.0f64; 8];
+            for i in 0..n {
+                g[i] = 0.5 * (left[i] + right[i]);
+            }
+            return Self::chain_n(f, &g[..n], keys);
+        }
+        let mut d = [0.0; N];
+        for ((l, r), k) in left.iter().zip(right).zip(keys) {
+            for (a, b) in d.iter_mut().zip(k.d.iter()) {
+                // a lane moving the key up takes the slope above, down the one below
+                let g = if *b > 0.0 { r } else { l };
+                *a += g * b;
+            }
+        }
+        Dual { v: f, d }
+    }
+    fn switch_sided(b: Self, c: Self, sel_b: bool, along: Self, pos_b: bool, neg_b: bool) -> Self {
+        let (sel, other) = if sel_b { (b, c) } else { (c, b) };
+        if !one_sided() {
+            return sel.mean_tangent(other, along);
+        }
+        along.mark_kink();
+        Dual {
+            v: sel.v,
+            d: std::array::from_fn(|i| {
+                let a = along.d[i];
+                if a > 0.0 {
+                    if pos_b { b.d[i] } else { c.d[i] }
+                } else if a < 0.0 {
+                    if neg_b { b.d[i] } else { c.d[i] }
+                } else {
+                    sel.d[i]
+                }
+            }),
         }
     }
     fn mean_tangent(self, o: Self, along: Self) -> Self {
@@ -656,5 +809,33 @@ mod tests {
         );
         check(|x, y| x.fmod(y), |x, y| x % y, 2.7, 1.3);
         check(|x, y| x.max_s(y).abs(), |x, y| x.max(y).abs(), -0.7, -1.3);
+    }
+
+    /// max(|x|, x) is |x|: central differences at 0 give 0, its one-sided slopes are +1
+    /// along +e and +1 along −e (f′(0; −e) = 1), so (1 − 1)/2 = 0. The mean rule, kink by
+    /// kink, gives 1/2 (|x| at 0 gets 0, then the tie of 0 and 1 gets 1/2): what
+    /// `OneSided` is for. clamp(x, 0, 1) at 0 has slopes 1 above and 0 below.
+    #[test]
+    #[allow(clippy::float_cmp)] // exact: the slopes are small binary fractions
+    fn one_sided_lanes_take_the_branch_their_direction_moves_into() {
+        let x = Dual {
+            v: 0.0,
+            d: [1.0, -1.0],
+        };
+        let f = |x: Dual<2>| x.abs().max_s(x);
+        assert_eq!(f(x).d, [0.5, -0.5]);
+        let clamp = |x: Dual<2>| x.clamp_s(Dual::cst(0.0), Dual::cst(1.0));
+        assert_eq!(clamp(x).d, [0.5, -0.5]);
+        {
+            let _on = OneSided::on();
+            let up_down = f(x).d;
+            assert_eq!(up_down, [1.0, 1.0]);
+            assert_eq!(0.5 * (up_down[0] - up_down[1]), 0.0);
+            let c = clamp(x).d;
+            assert_eq!(c, [1.0, 0.0]);
+            assert_eq!(0.5 * (c[0] - c[1]), 0.5);
+        }
+        // off again once dropped
+        assert_eq!(f(x).d, [0.5, -0.5]);
     }
 }

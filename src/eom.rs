@@ -241,7 +241,7 @@ pub fn derivative(
     gust_body: [f64; 3],
 ) -> (StateVec, Evaluation) {
     let s = air_state(x, gust_body, alpha_dot, beta_dot);
-    if ws.steady {
+    if ctx.model.steady_evaluations() {
         let (f, m) = steady_load_s(&ctx.body, ctx.gravity, x);
         ws.steady_load = Some(SteadyLoad {
             force: f.map(Tangent::cst),
@@ -427,6 +427,84 @@ pub struct Jacobian {
     pub kinked: u32,
 }
 
+/// A direction in which [`one_sided_derivatives`] differentiates ẋ: a change of the
+/// state, of α̇, β̇ and of the controls (the gust held).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Direction {
+    /// The state's change (per unit of the direction).
+    pub dx: StateVec,
+    /// α̇'s change, rad/s.
+    pub alpha_dot: f64,
+    /// β̇'s change, rad/s.
+    pub beta_dot: f64,
+    /// The elevator, aileron, rudder and common throttle commands' changes (norm).
+    pub du: [f64; 4],
+}
+
+/// The most directions one [`one_sided_derivatives`] call takes (a lane each).
+pub const MAX_DIRECTIONS: usize = crate::dual::LANES;
+
+/// The one-sided directional derivatives f′(x; d) of ẋ = f(x, u; α̇, β̇) at `x`, `u` (no
+/// gust, α̇ = β̇ = 0) along each of `dirs` (changes of the state, α̇, β̇ and controls) (at most [`MAX_DIRECTIONS`]), exact through
+/// kinks: one dual-number evaluation with a lane per direction, each lane taking at every
+/// kink the branch its direction moves into ([`crate::dual::OneSided`]). For a direction
+/// d and its opposite −d, (f′(x; d) − f′(x; −d))/2 is the limit of central differences
+/// along d. Also the directions (bit i for `dirs[i]`) that met a jump exactly at the
+/// point, which have no such derivative ([`crate::dual::take_jumps`]). `None` if the
+/// model gives no exact derivatives or `dirs` is too long.
+pub fn one_sided_derivatives(
+    ctx: &Context,
+    ws: &mut Workspace,
+    x: &StateVec,
+    u: &Controls,
+    dirs: &[Direction],
+) -> Option<(Vec<StateVec>, u32)> {
+    if dirs.len() > MAX_DIRECTIONS {
+        return None;
+    }
+    let lanes = |v: f64, of: &dyn Fn(&Direction) -> f64| {
+        let mut t = Tangent::cst(v);
+        for (l, d) in dirs.iter().enumerate() {
+            t.d[l] = of(d);
+        }
+        t
+    };
+    let xs: [Tangent; N_STATES] = std::array::from_fn(|k| lanes(x[k], &|d| d.dx[k]));
+    let s = AirState {
+        altitude: xs[idx::H],
+        uvw: [xs[idx::U], xs[idx::V], xs[idx::W]],
+        pqr: [xs[idx::P], xs[idx::Q], xs[idx::R]],
+        alpha_dot: lanes(0.0, &|d| d.alpha_dot),
+        beta_dot: lanes(0.0, &|d| d.beta_dot),
+        euler: [xs[idx::PHI], xs[idx::THETA], xs[idx::PSI]],
+        air: atmosphere::isa_s(xs[idx::H]),
+    };
+    if ctx.model.steady_evaluations() {
+        let (force, moment) = steady_load_s(&ctx.body, ctx.gravity, &xs);
+        ws.steady_load = Some(SteadyLoad { force, moment });
+    }
+    ws.control_tangents = Some(std::array::from_fn(|i| lanes(0.0, &|d| d.du[i])));
+    let kinks_before = crate::dual::take_kinks();
+    crate::dual::take_jumps();
+    let ev = {
+        let _one_sided = crate::dual::OneSided::on();
+        ctx.model.evaluate_dual(ws, &s, u)
+    };
+    ws.control_tangents = None;
+    let jumps = crate::dual::take_jumps() & (((1u64 << dirs.len()) - 1) as u32);
+    // this evaluation's kinks are its own business: leave the record as it was
+    crate::dual::take_kinks();
+    if kinks_before != 0 {
+        crate::dual::restore_kinks(kinks_before);
+    }
+    let ev = ev?;
+    let xd = rigid_body_s(&ctx.body, ctx.gravity, &xs, ev.force(), ev.moment());
+    let out = (0..dirs.len())
+        .map(|l| std::array::from_fn(|i| xd[i].d[l]))
+        .collect();
+    Some((out, jumps))
+}
+
 /// The exact Jacobian of ẋ at state `x` and controls `u` (no gust, α̇ = β̇ = 0): one
 /// evaluation of the model on dual numbers ([`crate::dual::Tangent`], one lane per
 /// air-state scalar and control), the atmosphere's altitude derivative
@@ -473,7 +551,7 @@ pub fn jacobian(ctx: &Context, ws: &mut Workspace, x: &StateVec, u: &Controls) -
     ] {
         xs[k] = var(k, l);
     }
-    if ws.steady {
+    if ctx.model.steady_evaluations() {
         let (force, moment) = steady_load_s(&ctx.body, ctx.gravity, &xs);
         ws.steady_load = Some(SteadyLoad { force, moment });
     }

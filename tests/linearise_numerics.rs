@@ -175,35 +175,42 @@ fn gust_columns_mirror_the_velocity_columns() {
     }
 }
 
-/// A gust column through a kink is derived from its velocity's state column (issue 15:
-/// `gust_from_state` in `src/linearise/mod.rs`, four evaluations fewer per kinked
-/// velocity lane) instead of its own Richardson stencil. The `--jacobian fd` path still
-/// takes every gust column by its own stencil, with the same steps: the two agree to
-/// rounding. Measured, of the column's largest entry: 1.7e-16 on the global5000 at
-/// 41 000 ft, M 0.80 (its u, v and w lanes meet a kink there: 40 -> 28 evaluations),
-/// 1.5e-16 on the f16 at 20 000 ft, M 0.70 (u, v, w: 30 -> 18) and 3e-30 on the 737 at
-/// 30 000 ft, M 0.78 (v: 22 -> 18; its u and w gust columns are exact and differ from the
-/// stencil by its truncation, 2e-11, so they are not compared). The kinked lanes were read
-/// with a debug print; the evaluation counts (`fq bench`) are pinned below, as the README
-/// gives them.
-const GUST_FROM_STATE: f64 = 5e-16;
+/// A column through a kink at the point comes from one-sided derivatives (issue 15:
+/// `one_sided_columns` in `src/linearise/mod.rs`, one dual-number evaluation for up to
+/// eight columns), and a gust column through a kink from its velocity's state column
+/// (`gust_from_state`), where the Richardson stencil took four evaluations a column. The
+/// `--jacobian fd` path takes every column by the stencil: every element of A and B must
+/// agree within the stencil's own error estimate (its truncation is the difference) plus
+/// the rounding floor of tests/jacobian.rs ([`ROUNDING_FLOOR`] of the matrix's largest
+/// element). The kinked lanes: u, v, w, r, aileron and rudder on the global5000 at
+/// 41 000 ft, M 0.80; h, u, v, w on the f16 at 20 000 ft, M 0.70; v, r, aileron and
+/// rudder on the 737 at 30 000 ft, M 0.78. Measured (2026-12-24), the largest difference
+/// as a fraction of that allowance: 0.658, 0.789 and 0.870; WITHIN_ESTIMATE is the
+/// allowance itself. The evaluation counts (`fq bench`, the README) are pinned: the
+/// exact Jacobian and one one-sided evaluation (the global5000's two more ask whether
+/// its FCS filters reach the aircraft), where the stencil made them 28, 18 and 18.
+const WITHIN_ESTIMATE: f64 = 1.0;
+/// tests/jacobian.rs's rounding floor, relative to a matrix's largest element: the
+/// differences of f at a step h carry about 1e-16·|f|/h of rounding, which the stencil's
+/// estimate does not include.
+const ROUNDING_FLOOR: f64 = 1e-9;
 
 #[test]
 #[cfg_attr(
     fq_no_jsbsim,
     ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
 )]
-fn gust_columns_through_a_kink_match_their_own_stencil() {
+fn columns_through_a_kink_match_the_stencil_within_its_estimate() {
     let Some(root) =
-        common::jsbsim_root_or_skip("gust_columns_through_a_kink_match_their_own_stencil")
+        common::jsbsim_root_or_skip("columns_through_a_kink_match_the_stencil_within_its_estimate")
     else {
         return;
     };
-    let all: &[&str] = &["u_gust", "v_gust", "w_gust"];
-    for (name, alt_ft, mach, gusts, evaluations) in [
-        ("global5000", 41_000.0, 0.80, all, 28),
-        ("737", 30_000.0, 0.78, &["v_gust"][..], 18),
-        ("f16", 20_000.0, 0.70, all, 18),
+    let uvw: &[&str] = &["u", "v", "w"];
+    for (name, alt_ft, mach, states, evaluations) in [
+        ("global5000", 41_000.0, 0.80, uvw, 4),
+        ("737", 30_000.0, 0.78, &["v"][..], 2),
+        ("f16", 20_000.0, 0.70, uvw, 2),
     ] {
         let ac = Aircraft::load(&root.join(format!("aircraft/{name}/{name}.xml"))).unwrap();
         let ctx = Context::new(&ac).unwrap();
@@ -213,18 +220,34 @@ fn gust_columns_through_a_kink_match_their_own_stencil() {
         ctx_fd.jacobian = fq::eom::JacobianMethod::FiniteDifference;
         let fd = linearise(&ctx_fd, &t, &Options::default()).unwrap();
         assert_eq!(exact.evaluations, evaluations, "{name}: evaluations");
-        let (be, bf) = (&exact.full.b, &fd.full.b);
         let mut worst: f64 = 0.0;
-        for &g in gusts {
-            let c = exact.full.inputs.iter().position(|s| s.name == g).unwrap();
-            let scale = bf.column(c).amax().max(1e-300);
-            for r in 0..be.nrows() {
-                worst = worst.max((be[(r, c)] - bf[(r, c)]).abs() / scale);
+        // the stencil's estimate plus tests/jacobian.rs's rounding floor (1e-9 of the
+        // matrix's largest element: the estimate does not include rounding)
+        let mut compare = |m: &nalgebra::DMatrix<f64>,
+                           f: &nalgebra::DMatrix<f64>,
+                           e: &nalgebra::DMatrix<f64>,
+                           c: usize| {
+            let floor = ROUNDING_FLOOR * f.amax().max(1e-300);
+            for r in 0..m.nrows() {
+                let d = (m[(r, c)] - f[(r, c)]).abs();
+                worst = worst.max(d / (e[(r, c)] + floor));
             }
+        };
+        for c in 0..exact.full.a.ncols() {
+            compare(&exact.full.a, &fd.full.a, &fd.full.a_error, c);
         }
+        for c in 0..exact.full.b.ncols() {
+            compare(&exact.full.b, &fd.full.b, &fd.full.b_error, c);
+        }
+        // the gust columns named exist (the kinked velocities' gusts follow from them)
+        for &st in states {
+            let g = format!("{st}_gust");
+            assert!(exact.full.inputs.iter().any(|s| s.name == g), "{name}: {g}");
+        }
+        eprintln!("{name}: worst {worst:.3} of the stencil's estimate");
         assert!(
-            worst <= GUST_FROM_STATE,
-            "{name}: gust columns differ by {worst:e} of their scale"
+            worst <= WITHIN_ESTIMATE,
+            "{name}: kinked columns differ by {worst} of the stencil's estimate"
         );
     }
 }

@@ -38,7 +38,7 @@
   <channel name="fq-sas loops">
     <pure_gain name="fq-sas/pitch-damper">
       <input>fq-sas/q-sensed</input>
-      <gain>0.9567988470198139</gain>
+      <gain>0.9569147283140612</gain>
     </pure_gain>
     <washout_filter name="fq-sas/r-washed">
       <input>fq-sas/r-sensed</input>
@@ -54,11 +54,11 @@
     </pure_gain>
     <pure_gain name="fq-sas/sideslip">
       <input>fq-sas/beta-sensed</input>
-      <gain>0.01671230644763543</gain>
+      <gain>0.016712306463199978</gain>
     </pure_gain>
     <pure_gain name="fq-sas/alpha">
       <input>fq-sas/alpha-sensed</input>
-      <gain>-2.2029753137094286</gain>
+      <gain>-2.202923718865059</gain>
     </pure_gain>
     <summer name="fq-sas/elevator-sum">
       <input>fq-sas/pitch-damper</input>

@@ -538,17 +538,37 @@ fn rigid_columns(
             ev.count += 1;
             let (mut a, mut ae, mut b, mut be, mut fa, mut fb) = exact_columns(&j);
             if j.kinked != 0 {
-                // the columns through a kink at the point by the Richardson stencil; a gust
-                // column whose velocity's state column is taken too follows from it
+                // the columns through a kink at the point from one-sided derivatives
+                // (`one_sided_columns`), one through a jump by the Richardson stencil; a
+                // gust column whose
+                // velocity's state column is taken too follows from it
                 // (`gust_from_state`) without evaluations of its own
-                let f0 = ev.f(x0, c0, &[0.0; 7], 0.0, 0.0);
                 let cols = kinked_columns(j.kinked);
-                for &(kind, k, col) in &cols {
+                let sided = one_sided_columns(ev, x0, c0, &cols);
+                let mut f0 = None;
+                for (i, &(kind, k, col)) in cols.iter().enumerate() {
                     if kind == 1 && k >= 4 {
                         // a gust column: `kinked_columns` lists it with its velocity's
                         // state column, from which it follows below
                         continue;
                     }
+                    if let Some(c) = &sided[i] {
+                        let e = c.abs() * EXACT_ROUNDING;
+                        match kind {
+                            0 => {
+                                a.set_column(col, c);
+                                ae.set_column(col, &e);
+                            }
+                            1 => {
+                                b.set_column(col, c);
+                                be.set_column(col, &e);
+                            }
+                            2 => fa = c.clone(),
+                            _ => fb = c.clone(),
+                        }
+                        continue;
+                    }
+                    let f0 = *f0.get_or_insert_with(|| ev.f(x0, c0, &[0.0; 7], 0.0, 0.0));
                     let h = match kind {
                         0 => hx[k] * s,
                         1 => hu[k] * s,
@@ -919,6 +939,62 @@ fn kinked_columns(mask: u32) -> Vec<(usize, usize, usize)> {
         v.push((3, 0, 0));
     }
     v
+}
+
+/// The columns of `cols` ([`kinked_columns`]) that one-sided derivatives give: a state's
+/// (kind 0), a control's (1) and α̇'s, β̇'s (2, 3), each the half difference of the derivatives along +e
+/// and −e ([`eom::one_sided_derivatives`]), the limit the Richardson stencil converges to
+/// through any composition of kinks, without its truncation error. `None` for a gust's
+/// column (it follows from its velocity's), one through a jump, or when the model gives
+/// no exact derivatives: those are differenced. One dual-number evaluation per eight
+/// columns.
+fn one_sided_columns(
+    ev: &mut Eval,
+    x0: &StateVec,
+    c0: &Controls,
+    cols: &[(usize, usize, usize)],
+) -> Vec<Option<DVector<f64>>> {
+    let mut out = vec![None; cols.len()];
+    // every kind but the gust columns (those follow from their velocity's)
+    let want: Vec<usize> = (0..cols.len())
+        .filter(|&i| cols[i].0 != 1 || cols[i].1 < 4)
+        .collect();
+    for chunk in want.chunks(eom::MAX_DIRECTIONS / 2) {
+        let mut dirs = Vec::with_capacity(2 * chunk.len());
+        for &i in chunk {
+            let (kind, k, _) = cols[i];
+            for sign in [1.0, -1.0] {
+                let mut d = eom::Direction {
+                    dx: [0.0; N_STATES],
+                    alpha_dot: 0.0,
+                    beta_dot: 0.0,
+                    du: [0.0; 4],
+                };
+                match kind {
+                    0 => d.dx[k] = sign,
+                    1 => d.du[k] = sign,
+                    2 => d.alpha_dot = sign,
+                    _ => d.beta_dot = sign,
+                }
+                dirs.push(d);
+            }
+        }
+        ev.count += 1;
+        let Some((der, jumps)) = eom::one_sided_derivatives(ev.ctx, &mut ev.ws, x0, c0, &dirs)
+        else {
+            return out;
+        };
+        for (m, &i) in chunk.iter().enumerate() {
+            if jumps & (0b11 << (2 * m)) != 0 {
+                continue;
+            }
+            let (up, down) = (&der[2 * m], &der[2 * m + 1]);
+            out[i] = Some(DVector::from_fn(FULL.len(), |r, _| {
+                0.5 * (up[FULL[r]] - down[FULL[r]])
+            }));
+        }
+    }
+    out
 }
 
 /// One column by the Richardson stencil (kind 0: state k, 1: input k, 2: α̇, 3: β̇), with

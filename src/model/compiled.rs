@@ -853,17 +853,23 @@ impl Compiled {
             fcs: ws.fcs_on.then_some(ws.fcs_states.as_slice()),
             fcs_seed: None,
         };
-        if let Some(load) = self.steady_load(ws.steady, ws.steady_load.as_ref()) {
+        // (taken: a load belongs to one evaluation, so none outlives its state)
+        let load = ws.steady_load.take();
+        let load_acc = |l: &SteadyLoad, earth: [f64; 3]| {
+            self.accelerations_of(l.force.map(|t| t.v), l.moment.map(|t| t.v), s, earth)
+        };
+        if let Some(l) = self.steady_load(ws.steady, load.as_ref()) {
             // a steady state: the accelerations are the load's, one pass
-            let acc = self.accelerations_of(
-                load.force.map(|t| t.v),
-                load.moment.map(|t| t.v),
-                s,
-                sc.earth_rate,
-            );
+            let acc = load_acc(l, sc.earth_rate);
             return (self.evaluate_once(&mut sc, s, &ctl, &k, &acc, false), acc);
         }
-        let mut acc = [0.0; 9];
+        // the fixed point starts from the steady load's accelerations when there is one
+        // (near a trim, within the state's accelerations of the fixed point: two passes
+        // there, where a start from zero takes five on the f16)
+        let mut acc = match (&load, self.reads_accel) {
+            (Some(l), true) => load_acc(l, sc.earth_rate),
+            _ => [0.0; 9],
+        };
         let mut ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, false);
         if self.reads_accel {
             let cut = self.cut_passes(&sc);
@@ -910,12 +916,13 @@ impl Compiled {
         s: &AirState<Tangent>,
         c: &Controls,
     ) -> Option<Evaluation<Tangent>> {
-        let steady = self
-            .steady_load(ws.steady, ws.steady_load.as_ref())
-            .copied();
+        let load = ws.steady_load.take();
+        let steady = self.steady_load(ws.steady, load.as_ref()).copied();
         let mut acc_f = [0.0; 9];
         if self.reads_accel && steady.is_none() {
             let s0 = s.re();
+            // the f64 fixed point starts from the load's accelerations too
+            ws.steady_load = load;
             acc_f = self.evaluate_f64(ws, &s0, c).1;
         }
         let seed = if ws.fcs_on { ws.fcs_seed } else { None };
@@ -927,6 +934,16 @@ impl Compiled {
                 aileron: Tangent::cst(c.aileron),
                 rudder: Tangent::cst(c.rudder),
                 throttle_d: Tangent::cst(0.0),
+            }
+        } else if let Some(t) = ws.control_tangents {
+            // the caller's tangents for the elevator, aileron, rudder and throttle
+            let with = |v: f64, d: &Tangent| Tangent { v, d: d.d };
+            Ctl {
+                base: c,
+                elevator: with(c.elevator, &t[0]),
+                aileron: with(c.aileron, &t[1]),
+                rudder: with(c.rudder, &t[2]),
+                throttle_d: with(0.0, &t[3]),
             }
         } else {
             Ctl {

@@ -317,15 +317,22 @@ pub struct Workspace {
     /// [`Workspace::steady_load`], the force and moment that hold the evaluated state
     /// steady, in one pass, instead of the fixed point where they are the computed
     /// forces'. Where the state is steady (a trim) the two agree: the computed forces
-    /// are then that load. [`crate::eom`] sets the load from the state on every
-    /// evaluation while this is on. No effect on a model whose FCS reads no
-    /// acceleration, or whose passes carry values from one to the next
-    /// (`Compiled::back_reads`).
+    /// are then that load. No effect on a model whose FCS reads no acceleration, or
+    /// whose passes carry values from one to the next (`Compiled::back_reads`): see
+    /// [`FlightModel::steady_evaluations`].
     pub steady: bool,
     /// The force (N) and moment (N·m, about the CG) in body axes that hold the state of
-    /// the next evaluation steady, with their tangents for a dual-number evaluation;
-    /// read only with [`Workspace::steady`] (set by [`crate::eom`]).
+    /// the next evaluation steady, with their tangents for a dual-number evaluation:
+    /// [`crate::eom`] sets it before every evaluation of a model with
+    /// [`FlightModel::steady_evaluations`], and the evaluation takes it (it belongs to
+    /// one state). With [`Workspace::steady`] the accelerations are its; without, the
+    /// fixed point starts from them.
     pub steady_load: Option<SteadyLoad>,
+    /// On dual numbers: the tangents of the elevator, aileron, rudder and common throttle
+    /// commands (their values are the controls'), in place of one lane each
+    /// ([`crate::dual::lane`]); for directional derivatives
+    /// ([`crate::eom::one_sided_derivatives`]). `None`, the default: a lane each.
+    pub control_tangents: Option<[crate::dual::Tangent; 4]>,
     /// Extra inputs written after the built-in ones on every evaluation
     /// (property index, value); see [`Aircraft::set_input`].
     extra: Vec<(usize, f64)>,
@@ -373,6 +380,7 @@ impl Aircraft {
             fcs_seed: None,
             steady: false,
             steady_load: None,
+            control_tangents: None,
             extra: Vec::new(),
             stack: Vec::with_capacity(self.model.max_depth + 8),
             dvalues: Vec::new(),

@@ -405,7 +405,7 @@ fn un<S: Scalar>(u: Un, x: S) -> S {
         Un::Sign => {
             if r == 0.0 {
                 // a jump on the point
-                x.mark_kink();
+                x.mark_jump();
             }
             S::cst(if r < 0.0 { -1.0 } else { 1.0 })
         }
@@ -509,10 +509,14 @@ fn if_cmp<S: Scalar>(cmp: Bin, x: S, y: S, b: S, c: S) -> S {
     let v = if bin(cmp, x, y).re() != 0.0 { b } else { c };
     if S::TANGENT && x.re() == y.re() {
         if b.re() == c.re() {
-            v.mean_tangent(if bin(cmp, x, y).re() != 0.0 { c } else { b }, x - y)
+            // which branch each side of the tie takes
+            let sel_b = bin(cmp, x, y).re() != 0.0;
+            let pos_b = bin(cmp, S::cst(1.0), S::cst(0.0)).re() != 0.0;
+            let neg_b = bin(cmp, S::cst(0.0), S::cst(1.0)).re() != 0.0;
+            S::switch_sided(b, c, sel_b, x - y, pos_b, neg_b)
         } else {
             // a jump on the point
-            (x - y).mark_kink();
+            (x - y).mark_jump();
             v
         }
     } else {

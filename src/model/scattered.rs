@@ -343,7 +343,9 @@ impl Scattered {
         let (v, g, kink) = self.lookup_grad(k);
         for (key, kk) in keys.iter().zip(kink) {
             if kk {
-                key.mark_kink();
+                // no one-sided rule for a triangulation's edge: differenced like a jump
+                // (crate::dual::OneSided)
+                key.mark_jump();
             }
         }
         S::chain_n(v, &g, &keys[..2])

@@ -288,14 +288,21 @@ impl Table {
             let (mut g, mut right) = ([0.0f64; 8], [0.0f64; 8]);
             self.grad_side(&k[..n], &mut g[..n], false);
             self.grad_side(&k[..n], &mut right[..n], true);
+            let mut kink = false;
             for i in 0..n {
                 // on a breakpoint where the slope jumps: a kink
                 if g[i] != right[i] {
                     keys[i].mark_kink();
+                    kink = true;
                 }
-                g[i] = 0.5 * (g[i] + right[i]);
             }
-            S::chain_n(self.lookup(&k[..n]), &g[..n], &keys[..n])
+            let v = self.lookup(&k[..n]);
+            if kink {
+                // the mean slopes, or one-sidedly each lane's side (crate::dual::OneSided)
+                S::chain_n_sided(v, &g[..n], &right[..n], &keys[..n])
+            } else {
+                S::chain_n(v, &g[..n], &keys[..n])
+            }
         } else {
             S::cst(self.lookup(&k[..n]))
         }
@@ -515,6 +522,27 @@ mod tests {
         assert_relative_eq!(tb.lookup(&[-10.0]), 1.0, epsilon = TOL); // clamped low
         assert_relative_eq!(tb.lookup(&[10.0]), -3.0, epsilon = TOL); // clamped high
         assert_relative_eq!(tb.lookup(&[2.0]), 5.0, epsilon = TOL);
+    }
+
+    /// On a breakpoint a one-sided evaluation (`crate::dual::OneSided`) gives each lane the
+    /// slope of the cell its direction moves the key into: +e the slope above (-4), −e
+    /// minus the slope below (-2); their half difference is the mean, -1. Off it, the
+    /// mean slopes of both lanes (what central differences converge to).
+    #[test]
+    #[allow(clippy::float_cmp)] // exact: the slopes are small binary fractions
+    fn a_one_sided_lookup_takes_each_lanes_side_of_a_breakpoint() {
+        use crate::dual::{Dual, OneSided};
+        let tb = t("<table><tableData>0 1\n2 5\n4 -3</tableData></table>");
+        let key = Dual::<2> {
+            v: 2.0,
+            d: [1.0, -1.0],
+        };
+        assert_eq!(tb.lookup_s(&[key]).d, [-1.0, 1.0]);
+        let _on = OneSided::on();
+        let y = tb.lookup_s(&[key]);
+        assert_eq!(y.v, 5.0);
+        assert_eq!(y.d, [-4.0, -2.0]);
+        assert_eq!(0.5 * (y.d[0] - y.d[1]), -1.0);
     }
 
     #[test]
