@@ -117,12 +117,7 @@ pub trait Scalar:
     /// slopes are `left` below and `right` above it in each key: the mean slopes, or in a
     /// [`OneSided`] evaluation, per lane the slope on the side that lane moves each key to.
     fn chain_n_sided(f: f64, left: &[f64], right: &[f64], keys: &[Self]) -> Self {
-        let n = left.len().min(right.len()).min(8);
-        let mut g = [0.0f64; 8];
-        for i in 0..n {
-            g[i] = 0.5 * (left[i] + right[i]);
-        }
-        Self::chain_n(f, &g[..n], keys)
+        chain_mean(f, left, right, keys)
     }
     /// A switch between branches `b` and `c` of equal value on its kink, where the
     /// switching function `along` is zero: `b` is taken where `along` > 0 if `pos_b`, and
@@ -131,8 +126,14 @@ pub trait Scalar:
     /// The mean of the two branches' derivatives along the lanes that move `along`
     /// ([`Scalar::mean_tangent`]), or in a [`OneSided`] evaluation the branch each lane
     /// moves into.
-    fn switch_sided(b: Self, c: Self, sel_b: bool, along: Self, pos_b: bool, neg_b: bool) -> Self {
-        let _ = (pos_b, neg_b);
+    fn switch_sided(
+        b: Self,
+        c: Self,
+        sel_b: bool,
+        along: Self,
+        _pos_b: bool,
+        _neg_b: bool,
+    ) -> Self {
         let (sel, other) = if sel_b { (b, c) } else { (c, b) };
         sel.mean_tangent(other, along)
     }
@@ -302,6 +303,17 @@ thread_local! {
     static ONE_SIDED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
 }
 
+/// [`Scalar::chain_n`] with the mean of the slopes `left` and `right` of each key (the
+/// derivative on a breakpoint by the mean rule).
+fn chain_mean<S: Scalar>(f: f64, left: &[f64], right: &[f64], keys: &[S]) -> S {
+    let n = left.len().min(right.len()).min(8);
+    let mut g = [0.0f64; 8];
+    for i in 0..n {
+        g[i] = 0.5 * (left[i] + right[i]);
+    }
+    S::chain_n(f, &g[..n], keys)
+}
+
 /// Add `mask` to the record [`take_kinks`] returns (a caller that took it aside).
 pub fn restore_kinks(mask: u32) {
     KINKS.with(|c| c.set(c.get() | mask));
@@ -376,6 +388,19 @@ impl<const N: usize> Dual<N> {
             *x = 1.0;
         }
         Dual { v, d }
+    }
+    /// The lanes (bit i for lane i) along which `self` moves, for a [`Tangent`]'s width
+    /// (0 for other widths: the kink and jump records are [`Tangent`] lanes).
+    fn moving_lanes(&self) -> u32 {
+        let mut m = 0u32;
+        if N == LANES {
+            for (i, d) in self.d.iter().enumerate().take(32) {
+                if *d != 0.0 {
+                    m |= 1 << i;
+                }
+            }
+        }
+        m
     }
     #[inline]
     fn scale(self, f: f64, k: f64) -> Self {
@@ -680,40 +705,21 @@ impl<const N: usize> Scalar for Dual<N> {
         }
     }
     fn mark_kink(self) {
-        if N == LANES {
-            let mut m = 0u32;
-            for (i, d) in self.d.iter().enumerate().take(32) {
-                if *d != 0.0 {
-                    m |= 1 << i;
-                }
-            }
-            if m != 0 {
-                KINKS.with(|c| c.set(c.get() | m));
-            }
+        let m = self.moving_lanes();
+        if m != 0 {
+            KINKS.with(|c| c.set(c.get() | m));
         }
     }
     fn mark_jump(self) {
         self.mark_kink();
-        if N == LANES {
-            let mut m = 0u32;
-            for (i, d) in self.d.iter().enumerate().take(32) {
-                if *d != 0.0 {
-                    m |= 1 << i;
-                }
-            }
-            if m != 0 {
-                JUMPS.with(|c| c.set(c.get() | m));
-            }
+        let m = self.moving_lanes();
+        if m != 0 {
+            JUMPS.with(|c| c.set(c.get() | m));
         }
     }
     fn chain_n_sided(f: f64, left: &[f64], right: &[f64], keys: &[Self]) -> Self {
         if !one_sided() {
-            let n = left.len().min(right.len()).min(8);
-            let mut g = [0.0f64; 8];
-            for i in 0..n {
-                g[i] = 0.5 * (left[i] + right[i]);
-            }
-            return Self::chain_n(f, &g[..n], keys);
+            return chain_mean(f, left, right, keys);
         }
         let mut d = [0.0; N];
         for ((l, r), k) in left.iter().zip(right).zip(keys) {

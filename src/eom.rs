@@ -241,13 +241,7 @@ pub fn derivative(
     gust_body: [f64; 3],
 ) -> (StateVec, Evaluation) {
     let s = air_state(x, gust_body, alpha_dot, beta_dot);
-    if ctx.model.steady_evaluations() {
-        let (f, m) = steady_load_s(&ctx.body, ctx.gravity, x);
-        ws.steady_load = Some(SteadyLoad {
-            force: f.map(Tangent::cst),
-            moment: m.map(Tangent::cst),
-        });
-    }
+    put_steady_load(ctx, ws, x, Tangent::cst);
     let ev = ctx.model.evaluate(ws, &s, u);
     (
         rigid_body(&ctx.body, ctx.gravity, x, ev.force(), ev.moment()),
@@ -275,15 +269,36 @@ pub fn steady_load_s<S: Scalar>(
         (r * u - p * w - g * sphi * cth) * m,
         (p * v - q * u - g * cphi * cth) * m,
     ];
-    let om = [p, q, r];
+    (force, omega_cross_j_omega(body, [p, q, r]))
+}
+
+/// ω × (J ω) of body rates `om` (the gyroscopic term of Euler's equations), N·m.
+fn omega_cross_j_omega<S: Scalar>(body: &RigidBody, om: [S; 3]) -> [S; 3] {
     let ii = |i: usize, j: usize| body.inertia[(i, j)];
     let h: [S; 3] = std::array::from_fn(|i| om[0] * ii(i, 0) + om[1] * ii(i, 1) + om[2] * ii(i, 2));
-    let moment = [
+    [
         om[1] * h[2] - om[2] * h[1],
         om[2] * h[0] - om[0] * h[2],
         om[0] * h[1] - om[1] * h[0],
-    ];
-    (force, moment)
+    ]
+}
+
+/// Set the workspace's [`SteadyLoad`] at state `x` for the next evaluation of a model that
+/// reads it ([`FlightModel::steady_evaluations`]); `tangent` lifts a state scalar to a
+/// [`Tangent`] (constant for an `f64` evaluation).
+fn put_steady_load<S: Scalar>(
+    ctx: &Context,
+    ws: &mut Workspace,
+    x: &[S; N_STATES],
+    tangent: impl Fn(S) -> Tangent,
+) {
+    if ctx.model.steady_evaluations() {
+        let (force, moment) = steady_load_s(&ctx.body, ctx.gravity, x);
+        ws.steady_load = Some(SteadyLoad {
+            force: force.map(&tangent),
+            moment: moment.map(&tangent),
+        });
+    }
 }
 
 /// The rigid-body state derivative under applied force and moment (body axes, about the CG).
@@ -380,14 +395,7 @@ pub fn rigid_body_s<S: Scalar>(
     let udot = r * v - q * w - g * sth + force[0] / m;
     let vdot = p * w - r * u + g * sphi * cth + force[1] / m;
     let wdot = q * u - p * v + g * cphi * cth + force[2] / m;
-    let om = [p, q, r];
-    let ii = |i: usize, j: usize| body.inertia[(i, j)];
-    let h: [S; 3] = std::array::from_fn(|i| om[0] * ii(i, 0) + om[1] * ii(i, 1) + om[2] * ii(i, 2));
-    let c = [
-        om[1] * h[2] - om[2] * h[1],
-        om[2] * h[0] - om[0] * h[2],
-        om[0] * h[1] - om[1] * h[0],
-    ];
+    let c = omega_cross_j_omega(body, [p, q, r]);
     let rhs: [S; 3] = std::array::from_fn(|i| moment[i] - c[i]);
     let inv = |i: usize, j: usize| body.inertia_inv[(i, j)];
     let od: [S; 3] =
@@ -445,9 +453,9 @@ pub struct Direction {
 pub const MAX_DIRECTIONS: usize = crate::dual::LANES;
 
 /// The one-sided directional derivatives f′(x; d) of ẋ = f(x, u; α̇, β̇) at `x`, `u` (no
-/// gust, α̇ = β̇ = 0) along each of `dirs` (changes of the state, α̇, β̇ and controls) (at most [`MAX_DIRECTIONS`]), exact through
-/// kinks: one dual-number evaluation with a lane per direction, each lane taking at every
-/// kink the branch its direction moves into ([`crate::dual::OneSided`]). For a direction
+/// gust, α̇ = β̇ = 0) along each of `dirs` (changes of the state, α̇, β̇ and controls; at
+/// most [`MAX_DIRECTIONS`]), exact through kinks: one dual-number evaluation with a lane
+/// per direction, each lane taking at every kink the branch its direction moves into ([`crate::dual::OneSided`]). For a direction
 /// d and its opposite −d, (f′(x; d) − f′(x; −d))/2 is the limit of central differences
 /// along d. Also the directions (bit i for `dirs[i]`) that met a jump exactly at the
 /// point, which have no such derivative ([`crate::dual::take_jumps`]). `None` if the
@@ -479,11 +487,9 @@ pub fn one_sided_derivatives(
         euler: [xs[idx::PHI], xs[idx::THETA], xs[idx::PSI]],
         air: atmosphere::isa_s(xs[idx::H]),
     };
-    if ctx.model.steady_evaluations() {
-        let (force, moment) = steady_load_s(&ctx.body, ctx.gravity, &xs);
-        ws.steady_load = Some(SteadyLoad { force, moment });
-    }
+    put_steady_load(ctx, ws, &xs, |t| t);
     ws.control_tangents = Some(std::array::from_fn(|i| lanes(0.0, &|d| d.du[i])));
+    // this evaluation's kinks are its own business: the record is left as it was
     let kinks_before = crate::dual::take_kinks();
     crate::dual::take_jumps();
     let ev = {
@@ -492,11 +498,8 @@ pub fn one_sided_derivatives(
     };
     ws.control_tangents = None;
     let jumps = crate::dual::take_jumps() & (((1u64 << dirs.len()) - 1) as u32);
-    // this evaluation's kinks are its own business: leave the record as it was
     crate::dual::take_kinks();
-    if kinks_before != 0 {
-        crate::dual::restore_kinks(kinks_before);
-    }
+    crate::dual::restore_kinks(kinks_before);
     let ev = ev?;
     let xd = rigid_body_s(&ctx.body, ctx.gravity, &xs, ev.force(), ev.moment());
     let out = (0..dirs.len())
@@ -551,10 +554,7 @@ pub fn jacobian(ctx: &Context, ws: &mut Workspace, x: &StateVec, u: &Controls) -
     ] {
         xs[k] = var(k, l);
     }
-    if ctx.model.steady_evaluations() {
-        let (force, moment) = steady_load_s(&ctx.body, ctx.gravity, &xs);
-        ws.steady_load = Some(SteadyLoad { force, moment });
-    }
+    put_steady_load(ctx, ws, &xs, |t| t);
     crate::dual::take_kinks();
     let ev = ctx.model.evaluate_dual(ws, &s, u)?;
     let kinked = crate::dual::take_kinks();

@@ -540,8 +540,7 @@ fn rigid_columns(
             if j.kinked != 0 {
                 // the columns through a kink at the point from one-sided derivatives
                 // (`one_sided_columns`), one through a jump by the Richardson stencil; a
-                // gust column whose
-                // velocity's state column is taken too follows from it
+                // gust column whose velocity's state column is taken too follows from it
                 // (`gust_from_state`) without evaluations of its own
                 let cols = kinked_columns(j.kinked);
                 let sided = one_sided_columns(ev, x0, c0, &cols);
@@ -942,8 +941,8 @@ fn kinked_columns(mask: u32) -> Vec<(usize, usize, usize)> {
 }
 
 /// The columns of `cols` ([`kinked_columns`]) that one-sided derivatives give: a state's
-/// (kind 0), a control's (1) and α̇'s, β̇'s (2, 3), each the half difference of the derivatives along +e
-/// and −e ([`eom::one_sided_derivatives`]), the limit the Richardson stencil converges to
+/// (kind 0), a control's (1) and α̇'s, β̇'s (2, 3), each the half difference of the
+/// derivatives along +e and −e ([`eom::one_sided_derivatives`]), the limit the Richardson stencil converges to
 /// through any composition of kinks, without its truncation error. `None` for a gust's
 /// column (it follows from its velocity's), one through a jump, or when the model gives
 /// no exact derivatives: those are differenced. One dual-number evaluation per eight
