@@ -513,7 +513,30 @@ fn bad_sets_get_located_errors() {
     let n = cfg.lines().position(|l| l.starts_with("Nbeta")).unwrap();
     edit_line(&d.join("aero.cfg"), n, |_| "Nbeta = 5".into());
     expect_located(&d, "aero.cfg", Some(n + 1), "Nbeta = 5");
-    for n in ["missing", "ragged", "word", "nan", "hole", "hole2", "count"] {
+    // a zero moment of inertia, and products no rigid body has (|Ixz| above sqrt(Ixx Izz)):
+    // refused at the gmas.cfg line, not by the generated model's loader (CI found the
+    // first through importer_survives_mutated_sets)
+    let gmas = std::fs::read_to_string(good.join("gmas.cfg")).unwrap();
+    let key_line = |k: &str| gmas.lines().position(|l| l.starts_with(k)).unwrap();
+    let d = fresh("ixx");
+    edit_line(&d.join("gmas.cfg"), key_line("Ixx"), |_| "Ixx = 0".into());
+    expect_located(
+        &d,
+        "gmas.cfg",
+        Some(key_line("Ixx") + 1),
+        "a moment of inertia must be positive",
+    );
+    let d = fresh("ixz");
+    edit_line(&d.join("gmas.cfg"), key_line("Ixz"), |_| "Ixz = 2e7".into());
+    expect_located(
+        &d,
+        "gmas.cfg",
+        Some(key_line("Ixz") + 1),
+        "not positive definite",
+    );
+    for n in [
+        "missing", "ragged", "word", "nan", "hole", "hole2", "count", "ixx", "ixz",
+    ] {
         let _ = std::fs::remove_dir_all(tmp(&format!("bad-{n}")));
     }
     let _ = std::fs::remove_dir_all(&good);

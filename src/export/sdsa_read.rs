@@ -476,6 +476,9 @@ pub fn read_text(dir: &Path) -> crate::Result<Imported> {
             gmas.nums_opt(k, 1, "kg m^2")?.map(|v| v[0]).unwrap_or(0.0)
         };
     }
+    check_inertia(&imp.inertia, |i| {
+        gmas.loc(["Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"][i])
+    })?;
     if let Some(e) = gmas.nums_opt("PilotEye", 3, "m")? {
         imp.eye = [e[0], e[1], e[2]];
     }
@@ -917,6 +920,7 @@ pub fn read_xml(path: &Path) -> crate::Result<Imported> {
             "",
         ));
     }
+    check_inertia(&imp.inertia, |_| mt.2.clone())?;
     let ne = ne.unwrap_or(0.0);
     if ne < 0.0 || ne.fract() != 0.0 || ne > MAX_SDSA_ENGINES {
         let l = root
@@ -1034,6 +1038,40 @@ struct Grid {
     mach: Vec<f64>,
     base: Vec<Vec<[f64; 6]>>,
     series: Vec<Series>,
+}
+
+/// Refuse an inertia no rigid body has, located in the set: a principal moment (Ixx,
+/// Iyy, Izz) that is not positive and finite, or a tensor, products included, that is not
+/// positive definite. The generated model's loader would refuse either, but its error
+/// points into the generated XML, not at the user's line. `at(i)` locates value `i` of
+/// Ixx Iyy Izz Ixy Ixz Iyz.
+fn check_inertia(j: &[f64; 6], at: impl Fn(usize) -> Loc) -> crate::Result<()> {
+    for (i, k) in ["Ixx", "Iyy", "Izz"].iter().enumerate() {
+        if !(j[i] > 0.0 && j[i].is_finite()) {
+            return Err(at(i).err(
+                format!(
+                    "{k} = {} kg m^2: a moment of inertia must be positive",
+                    j[i]
+                ),
+                "give the aircraft's inertia about its CG in body axes",
+            ));
+        }
+    }
+    let t = [
+        [j[0], -j[3], -j[4]],
+        [-j[3], j[1], -j[5]],
+        [-j[4], -j[5], j[2]],
+    ];
+    if !crate::model::mass::positive_definite(&t) {
+        return Err(at(4).err(
+            format!(
+                "the inertia tensor (Ixx {:e}, Iyy {:e}, Izz {:e}, Ixy {:e}, Ixz {:e}, Iyz {:e} kg m^2) is not positive definite: no rigid body has it",
+                j[0], j[1], j[2], j[3], j[4], j[5]
+            ),
+            "check the products of inertia (|Ixz| must be below sqrt(Ixx Izz))",
+        ));
+    }
+    Ok(())
 }
 
 fn sorted_unique(v: impl Iterator<Item = f64>) -> Vec<f64> {
