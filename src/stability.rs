@@ -93,7 +93,13 @@ pub fn static_stability(ctx: &Context, trim: &TrimPoint) -> StaticStability {
         coeffs(ctx, &ev)
     };
     let h = 1e-4;
-    let c0 = at(&mut ws, a0, b0);
+    // at the trim itself (straight flight: no rates to take out) the trim's own evaluation
+    let straight = [idx::P, idx::Q, idx::R].iter().all(|&i| x0[i] == 0.0);
+    let c0 = if straight {
+        coeffs(ctx, &trim.evaluation)
+    } else {
+        at(&mut ws, a0, b0)
+    };
     let cp = at(&mut ws, a0 + h, b0);
     let cm_ = at(&mut ws, a0 - h, b0);
     let dcm_dcl = (cp.cm - cm_.cm) / (cp.cl - cm_.cl);

@@ -68,6 +68,80 @@ fn cut_fixed_point_passes_equal_whole_ones_to_the_bit() {
     }
 }
 
+/// A workspace remembers its last fixed point (`Workspace`'s memo), so that the same
+/// inputs again skip the passes. Whatever came before in a workspace, an evaluation gives
+/// what a fresh workspace gives, to the bit: the same state again (the memo), a control
+/// 1e-9 away, the diagnostics switched on, an evaluation in steady mode between, the
+/// exact Jacobian after a repeat (its dual passes start from the values the memo kept),
+/// and a property read after a repeat. The f16 off its trim (pitch rate, sideslip), where
+/// the fixed point takes several passes.
+#[test]
+#[cfg_attr(
+    fq_no_jsbsim,
+    ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
+)]
+fn a_workspace_gives_what_a_fresh_one_gives_whatever_came_before() {
+    let Some(root) = common::jsbsim_root_or_skip("accel_fixed_point") else {
+        return;
+    };
+    let ac = Aircraft::load(&root.join("aircraft/f16/f16.xml")).unwrap();
+    let ctx = common::jsbsim_context(&ac);
+    let t = trim(&ctx, TrimSpec::level(20_000.0 * FT, SpeedSpec::Mach(0.70))).unwrap();
+    assert!(t.converged(), "{:?}", t.status);
+    let mut x = t.state;
+    x[4] += 0.05;
+    x[1] += 2.0;
+    let c = t.controls.clone();
+    let mut c2 = c.clone();
+    c2.elevator = c.elevator * (1.0 + 1e-9);
+    let fresh = |x: &fq::eom::StateVec, c: &fq::model::Controls, diag: bool| {
+        let mut ws = ctx.model.workspace();
+        ws.diagnostics = diag;
+        let (d, e) = derivative(&ctx, &mut ws, x, c, 0.0, 0.0, [0.0; 3]);
+        let pos = ac.property(&ws, "fcs/elevator-pos-rad");
+        (d, e.force(), e.moment(), pos)
+    };
+    let mut ws = ctx.model.workspace();
+    let in_ws = |ws: &mut fq::model::Workspace, x: &fq::eom::StateVec, c: &fq::model::Controls| {
+        let (d, e) = derivative(&ctx, ws, x, c, 0.0, 0.0, [0.0; 3]);
+        (
+            d,
+            e.force(),
+            e.moment(),
+            ac.property(ws, "fcs/elevator-pos-rad"),
+        )
+    };
+    let want = fresh(&x, &c, false);
+    let want2 = fresh(&x, &c2, false);
+    assert_ne!(want.1, want2.1, "1e-9 of the elevator moves the force");
+    assert_eq!(in_ws(&mut ws, &x, &c), want, "first");
+    assert_eq!(in_ws(&mut ws, &x, &c), want, "the same again");
+    assert_eq!(in_ws(&mut ws, &x, &c2), want2, "a control 1e-9 away");
+    assert_eq!(in_ws(&mut ws, &x, &c), want, "back");
+    ws.diagnostics = true;
+    assert_eq!(
+        in_ws(&mut ws, &x, &c),
+        fresh(&x, &c, true),
+        "diagnostics on"
+    );
+    ws.diagnostics = false;
+    ws.steady = ctx.model.steady_evaluations();
+    assert!(ws.steady, "the f16 has steady evaluations");
+    in_ws(&mut ws, &t.state, &c);
+    ws.steady = false;
+    assert_eq!(in_ws(&mut ws, &x, &c), want, "after a steady evaluation");
+    assert_eq!(in_ws(&mut ws, &x, &c), want, "and again");
+    let mut fresh_ws = ctx.model.workspace();
+    let j = jacobian(&ctx, &mut ws, &x, &c);
+    assert!(j.is_some());
+    assert_eq!(
+        j,
+        jacobian(&ctx, &mut fresh_ws, &x, &c),
+        "Jacobian after a repeat"
+    );
+    assert_eq!(in_ws(&mut ws, &x, &c), want, "after the Jacobian");
+}
+
 /// A statement that overwrites an input (here an FCS function writing the pitch-trim
 /// command, which every pass sets first) is rerun by the cut passes even though it reads
 /// no acceleration: otherwise the passes after the first would see the input's value

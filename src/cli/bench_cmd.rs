@@ -74,19 +74,31 @@ pub fn run(a: &BenchArgs) -> crate::Result<i32> {
     let (b, c) = (ac.metrics.wingspan, ac.metrics.chord);
     let modes = crate::modes::analyse(&lin, &t, b, c)?;
 
-    // one model evaluation at the trim
+    // one model evaluation at the trim, alternating with one at a forward speed one ulp
+    // higher: a workspace gives a repeated fixed point (an FCS that reads accelerations)
+    // from its memo, and this times the evaluation
     let mut ws = ac.workspace();
     let s: AirState = crate::eom::air_state(&t.state, [0.0; 3], 0.0, 0.0);
+    let mut s_next = s;
+    s_next.uvw[0] = s.uvw[0].next_up();
     let ctl: Controls = t.controls.clone();
+    let mut flip = false;
     let (eval, _) = time_it(r, m, || {
-        black_box(ac.evaluate(&mut ws, black_box(&s), black_box(&ctl)));
+        flip = !flip;
+        let at = if flip { &s_next } else { &s };
+        black_box(ac.evaluate(&mut ws, black_box(at), black_box(&ctl)));
     });
-    // one exact Jacobian at the trim (a dual-number evaluation and the rigid body)
+    // one exact Jacobian at the trim (a dual-number evaluation and the rigid body), the
+    // same way
+    let mut x_next = t.state;
+    x_next[crate::eom::idx::U] = t.state[crate::eom::idx::U].next_up();
     let (jacobian, _) = time_it(r, m, || {
+        flip = !flip;
+        let at = if flip { &x_next } else { &t.state };
         black_box(crate::eom::jacobian(
             &ctx,
             &mut ws,
-            black_box(&t.state),
+            black_box(at),
             black_box(&ctl),
         ));
     });

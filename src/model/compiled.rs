@@ -486,6 +486,11 @@ struct Scratch<'a, S> {
 /// exact derivative gives up (and the caller falls back to finite differences).
 const TANGENT_FIXED_POINT_PASSES: usize = 200;
 
+/// The relative change of the tangents below which their fixed point counts as found
+/// (between two passes' forces and moments, or between the accelerations' tangent a pass
+/// was fed and the one it gave).
+const TANGENT_SETTLED: f64 = 1e-13;
+
 impl Compiled {
     /// Make every statement that writes property `idx` write `scale · value + offset`
     /// instead; a property that no statement writes (a constant) is patched in the
@@ -836,6 +841,23 @@ impl Compiled {
         s: &AirState,
         c: &Controls,
     ) -> (Evaluation, [f64; 9]) {
+        // (taken: a load belongs to one evaluation, so none outlives its state)
+        let load = ws.steady_load.take();
+        let memo = ws.fixed_point_memo.take();
+        // the fixed point of the same inputs as the last evaluation in this workspace:
+        // that evaluation again, bit for bit (the trim's last residual and the Jacobian at
+        // its solution evaluate the same point; ws.values still hold its passes)
+        let key = (self.reads_accel
+            && !self.back_reads
+            && self.steady_load(ws.steady, load.as_ref()).is_none())
+        .then(|| memo_key(s, c, ws, load.as_ref()));
+        if let (Some(k), Some(m)) = (&key, &memo)
+            && *k == m.key
+        {
+            let out = (m.ev, m.acc);
+            ws.fixed_point_memo = memo;
+            return out;
+        }
         if ws.values.len() == self.fresh.len() {
             ws.values.copy_from_slice(&self.fresh);
         } else {
@@ -853,8 +875,6 @@ impl Compiled {
             fcs: ws.fcs_on.then_some(ws.fcs_states.as_slice()),
             fcs_seed: None,
         };
-        // (taken: a load belongs to one evaluation, so none outlives its state)
-        let load = ws.steady_load.take();
         let load_acc = |l: &SteadyLoad, earth: [f64; 3]| {
             self.accelerations_of(l.force.map(|t| t.v), l.moment.map(|t| t.v), s, earth)
         };
@@ -876,14 +896,20 @@ impl Compiled {
             // the fixed point acc = G(acc), G = the accelerations of the forces computed
             // with acc: plain iteration accelerated by Anderson mixing of depth 1 (a secant
             // step along the last two residuals), dropped for a step whenever the residual
-            // grew; the last pass is a plain one, so the result is G(acc) at an acc whose
-            // residual |G(acc) - acc| met the tolerance, as with plain iteration
+            // grew. The result is the pass at an acc whose residual |G(acc) - acc| met the
+            // tolerance: a pass is a function of acc alone (and the state), so the pass
+            // that showed it is that evaluation. A model whose passes carry values from one
+            // to the next (`back_reads`) also takes the plain pass at G(acc), as with plain
+            // iteration.
             let mut prev: Option<([f64; 9], [f64; 9], f64)> = None;
             for _ in 0..50 {
                 let g = self.accelerations(&ev, s, sc.earth_rate);
                 let f: [f64; 9] = std::array::from_fn(|i| g[i] - acc[i]);
                 let d = f.iter().map(|x| x.abs()).fold(0.0, f64::max);
                 let done = d < 1e-14 * (1.0 + g.iter().map(|x| x.abs()).fold(0.0, f64::max));
+                if done && !self.back_reads {
+                    break;
+                }
                 let mut next = g;
                 if let (false, Some((xp, gp, dp))) = (done, prev) {
                     let df: [f64; 9] = std::array::from_fn(|i| f[i] - (gp[i] - xp[i]));
@@ -900,6 +926,9 @@ impl Compiled {
                     break;
                 }
             }
+        }
+        if let Some(key) = key {
+            ws.fixed_point_memo = Some(Box::new(FixedPointMemo { key, ev, acc }));
         }
         (ev, acc)
     }
@@ -1000,9 +1029,21 @@ impl Compiled {
             // the first pass had the accelerations' tangent 0; the second, `first`
             let zero = [[0.0; LANES]; 9];
             let mut first = zero;
+            // the accelerations the program reads (bit i: row i), and the tangent the last
+            // pass was fed on them
+            let read = self.read_accelerations();
+            let mut fed = zero;
             for pass in 0..TANGENT_FIXED_POINT_PASSES {
                 let g = self.accelerations(&ev, s, sc.earth_rate);
                 let mut x: [[f64; LANES]; 9] = std::array::from_fn(|i| g[i].d);
+                // the last pass gave back the tangent it was fed (the extrapolated one, as a
+                // rule): the fixed point, as a pass is a function of the tangent it is fed
+                // (the values carried are the converged ones), and that pass's forces are
+                // the answer
+                if !self.back_reads && reproduces(&fed, &x, read) {
+                    settled = true;
+                    break;
+                }
                 if pass == 0 {
                     first = x;
                 } else if pass == 1
@@ -1014,6 +1055,7 @@ impl Compiled {
                     v: acc_f[i],
                     d: x[i],
                 });
+                fed = x;
                 ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, cut);
                 let now = tangents(&ev);
                 let mut diff: f64 = 0.0;
@@ -1023,7 +1065,7 @@ impl Compiled {
                     size = size.max(a.abs());
                 }
                 last = now;
-                if diff <= 1e-13 * size {
+                if diff <= TANGENT_SETTLED * size {
                     settled = true;
                     break;
                 }
@@ -1032,6 +1074,15 @@ impl Compiled {
         ws.dvalues = dvalues;
         ws.dstack = dstack;
         settled.then_some(ev)
+    }
+
+    /// The accelerations the program reads (`In::Accel`), bit `i` for row `i` of
+    /// [`Compiled::accelerations`].
+    fn read_accelerations(&self) -> u16 {
+        self.inputs.iter().fold(0, |m, &(_, w)| match w {
+            In::Accel(i) => m | (1 << i),
+            _ => m,
+        })
     }
 
     /// The fixed point of the accelerations' tangents from three iterates `x0`, `x1`,
@@ -1043,8 +1094,9 @@ impl Compiled {
     /// only the accelerations the program reads enter it. On those rows
     /// M = D₁·D₀⁺ (D₀ = x1 − x0, D₁ = x2 − x1, least squares over the lanes) and the
     /// fixed point is (I − M)⁻¹·(x2 − M·x1). The plain iteration converges only linearly
-    /// (the f16's g-load loop: a factor 0.013 a pass, eight passes to 1e-13); from
-    /// the extrapolated tangent two passes confirm it by the same test as before.
+    /// (the f16's g-load loop: a factor 0.013 a pass, eight passes to 1e-13); the pass
+    /// fed the extrapolated tangent confirms it when it gives that tangent back
+    /// ([`TANGENT_SETTLED`]): one full pass and two cut ones in all.
     fn extrapolate_tangent(
         &self,
         x0: &[[f64; LANES]; 9],
@@ -1052,16 +1104,8 @@ impl Compiled {
         x2: &[[f64; LANES]; 9],
     ) -> Option<[[f64; LANES]; 9]> {
         use nalgebra::DMatrix;
-        let mut rows: Vec<usize> = self
-            .inputs
-            .iter()
-            .filter_map(|&(_, w)| match w {
-                In::Accel(i) => Some(i),
-                _ => None,
-            })
-            .collect();
-        rows.sort_unstable();
-        rows.dedup();
+        let read = self.read_accelerations();
+        let rows: Vec<usize> = (0..9).filter(|&i| read & (1 << i) != 0).collect();
         let r = rows.len();
         if r == 0 {
             return None;
@@ -1333,4 +1377,71 @@ impl Compiled {
             mach: k.mach,
         }
     }
+}
+
+/// The last fixed-point evaluation in a workspace ([`Workspace`]'s memo): its inputs bit
+/// for bit ([`memo_key`]), its result and the accelerations its last pass read.
+#[derive(Debug, Clone)]
+pub(crate) struct FixedPointMemo {
+    key: Vec<u64>,
+    ev: Evaluation,
+    acc: [f64; 9],
+}
+
+/// Everything a fixed-point evaluation ([`Compiled::evaluate_f64`] without a steady
+/// load in use) depends on, bit for bit: the air state, the controls, the workspace's
+/// settings and inputs, and the load its fixed point starts from.
+fn memo_key(s: &AirState, c: &Controls, ws: &Workspace, load: Option<&SteadyLoad>) -> Vec<u64> {
+    let mut k = Vec::with_capacity(64);
+    let a = &s.air;
+    k.extend(
+        [s.altitude, s.alpha_dot, s.beta_dot]
+            .iter()
+            .chain(&s.uvw)
+            .chain(&s.pqr)
+            .chain(&s.euler)
+            .chain(&[
+                a.temperature,
+                a.pressure,
+                a.density,
+                a.sound_speed,
+                a.viscosity,
+            ])
+            .chain(&[c.elevator, c.aileron, c.rudder, c.pitch_trim, c.flaps])
+            .chain(&[c.speedbrake, c.gear])
+            .chain(&ws.earth_rate)
+            .map(|v| v.to_bits()),
+    );
+    k.push(c.throttle.len() as u64);
+    k.extend(c.throttle.iter().map(|v| v.to_bits()));
+    k.push(c.engine_running.len() as u64);
+    k.extend(c.engine_running.iter().map(|&r| u64::from(r)));
+    k.push(u64::from(ws.diagnostics) | u64::from(ws.fcs_on) << 1 | u64::from(ws.steady) << 2);
+    k.push(ws.height_agl.map_or(u64::MAX, f64::to_bits));
+    if ws.fcs_on {
+        k.push(ws.fcs_states.len() as u64);
+        k.extend(ws.fcs_states.iter().map(|v| v.to_bits()));
+    }
+    k.push(ws.extra.len() as u64);
+    for &(i, v) in &ws.extra {
+        k.extend([i as u64, v.to_bits()]);
+    }
+    match load {
+        Some(l) => k.extend(l.force.iter().chain(&l.moment).map(|t| t.v.to_bits())),
+        None => k.push(u64::MAX),
+    }
+    k
+}
+
+/// Whether the tangents `out` a pass gave on the read rows (`read`, bit `i` for row `i`)
+/// are those it was fed, `fed`, to [`TANGENT_SETTLED`] of their largest.
+fn reproduces(fed: &[[f64; LANES]; 9], out: &[[f64; LANES]; 9], read: u16) -> bool {
+    let (mut diff, mut size) = (0.0f64, 0.0f64);
+    for i in (0..9).filter(|&i| read & (1 << i) != 0) {
+        for (a, b) in out[i].iter().zip(&fed[i]) {
+            diff = diff.max((a - b).abs());
+            size = size.max(a.abs());
+        }
+    }
+    diff <= TANGENT_SETTLED * size
 }

@@ -340,6 +340,10 @@ pub struct Workspace {
     /// Property values and stack of [`Aircraft::evaluate_dual`] (sized on first use).
     dvalues: Vec<crate::dual::Tangent>,
     dstack: Vec<crate::dual::Tangent>,
+    /// The last evaluation, when it solved the fixed point of an FCS that reads
+    /// accelerations: an evaluation of the same inputs gives it again without the passes
+    /// (valid while [`Workspace::values`] hold its passes; every evaluation replaces it).
+    fixed_point_memo: Option<Box<compiled::FixedPointMemo>>,
 }
 
 impl Aircraft {
@@ -385,6 +389,7 @@ impl Aircraft {
             stack: Vec::with_capacity(self.model.max_depth + 8),
             dvalues: Vec::new(),
             dstack: Vec::new(),
+            fixed_point_memo: None,
         }
     }
     /// Neutral controls sized for this model's engines (every engine running, throttle 0).

@@ -99,6 +99,31 @@ fn segment(x: &[f64], k: f64) -> (usize, f64) {
     (i - 1, f)
 }
 
+/// [`segment`] with the fraction's derivative (0 beyond the ends), for a key off the
+/// breakpoints: `None` for a key within twice [`BREAKPOINT_SNAP`] of the axis' range of
+/// a breakpoint (where [`snap`] may move it and the slopes on the two sides may differ),
+/// or NaN.
+#[inline]
+fn cell_off_breakpoints(x: &[f64], k: f64) -> Option<(usize, f64, f64)> {
+    let n = x.len();
+    if k.is_nan() {
+        return None;
+    }
+    let tol = 2.0 * BREAKPOINT_SNAP * (x[n - 1] - x[0]);
+    if k < x[0] {
+        return (x[0] - k > tol).then_some((0, 0.0, 0.0));
+    }
+    if k > x[n - 1] {
+        return (k - x[n - 1] > tol).then_some((n - 2, 1.0, 0.0));
+    }
+    let (i, f) = segment(x, k);
+    if k - x[i] <= tol || x[i + 1] - k <= tol {
+        return None;
+    }
+    let span = x[i + 1] - x[i];
+    Some((i, f, if span > 0.0 { 1.0 / span } else { 0.0 }))
+}
+
 impl Table {
     /// Number of keys this table takes.
     pub fn dims(&self) -> usize {
@@ -172,6 +197,55 @@ impl Table {
             *g = 0.5 * (*g + r);
         }
         self.lookup(keys)
+    }
+
+    /// [`Table::lookup`] and the slope `grad` (as [`Table::grad_side`] gives it, either
+    /// side) when no key is within twice [`BREAKPOINT_SNAP`] of its axis' whole range of
+    /// a breakpoint, where the two sides agree; `None` otherwise (and for scattered
+    /// tables), when the caller takes the two-sided path. One search per axis.
+    fn value_grad_off_breakpoints(&self, keys: &[f64], grad: &mut [f64]) -> Option<f64> {
+        let key = |i: usize| keys.get(i).copied().unwrap_or(0.0);
+        grad.iter_mut().for_each(|g| *g = 0.0);
+        match self {
+            Table::D1 { x, y } => {
+                if x.len() == 1 {
+                    return Some(y[0]);
+                }
+                let (i, f, df) = cell_off_breakpoints(x, key(0))?;
+                let dy = y[i + 1] - y[i];
+                if let Some(g) = grad.get_mut(0) {
+                    *g = dy * df;
+                }
+                Some(y[i] + f * dy)
+            }
+            Table::D2 { rows, cols, z } => {
+                let nc = cols.len();
+                let (c, fc, dc) = if nc > 1 {
+                    cell_off_breakpoints(cols, key(1))?
+                } else {
+                    (0, 0.0, 0.0)
+                };
+                let c1 = if nc > 1 { c + 1 } else { c };
+                let (r, fr, dr) = if rows.len() > 1 {
+                    cell_off_breakpoints(rows, key(0))?
+                } else {
+                    (0, 0.0, 0.0)
+                };
+                let r1 = if rows.len() > 1 { r + 1 } else { r };
+                let da = z[r1 * nc + c] - z[r * nc + c];
+                let db = z[r1 * nc + c1] - z[r * nc + c1];
+                let a = z[r * nc + c] + fr * da;
+                let b = z[r * nc + c1] + fr * db;
+                if let Some(g) = grad.get_mut(0) {
+                    *g = (da + fc * (db - da)) * dr;
+                }
+                if let Some(g) = grad.get_mut(1) {
+                    *g = (b - a) * dc;
+                }
+                Some(a + fc * (b - a))
+            }
+            Table::Nd { .. } | Table::Scattered(_) => None,
+        }
     }
 
     /// The one-sided gradient: from below (`right` false: the cell whose upper
@@ -286,6 +360,11 @@ impl Table {
         }
         if S::TANGENT {
             let (mut g, mut right) = ([0.0f64; 8], [0.0f64; 8]);
+            // the common case, no key near a breakpoint: one search per axis gives the
+            // value and the slope (those of the two-sided path below, bit for bit)
+            if let Some(v) = self.value_grad_off_breakpoints(&k[..n], &mut g[..n]) {
+                return S::chain_n(v, &g[..n], &keys[..n]);
+            }
             self.grad_side(&k[..n], &mut g[..n], false);
             self.grad_side(&k[..n], &mut right[..n], true);
             let mut kink = false;
@@ -564,6 +643,54 @@ mod tests {
         assert_relative_eq!(tb.lookup_grad(&[0.5, 5.0], &mut g), 10.5, epsilon = TOL);
         assert_relative_eq!(g[0], 11.0, epsilon = TOL);
         assert_relative_eq!(g[1], 1.9, epsilon = TOL);
+    }
+
+    /// The one-search path of a dual look-up ([`Table::value_grad_off_breakpoints`])
+    /// gives [`Table::lookup`]'s value and [`Table::grad_side`]'s slopes, both sides,
+    /// bit for bit, wherever it answers; near a breakpoint (and at the ends) it declines.
+    /// Keys: a grid through and beyond both tables, with breakpoints and their 1e-12
+    /// neighbours among them.
+    #[test]
+    #[allow(clippy::float_cmp)] // bit for bit is the claim
+    fn the_one_search_path_agrees_with_both_sides_bit_for_bit() {
+        let d1 = t(
+            "<table><tableData>0 1\n0.3 5\n2 -3\n2.5 4\n3 0\n3.7 1\n4 2\n5 3\n6 1\n7 0</tableData></table>",
+        );
+        let d2 = t(
+            "<table><tableData>  -10 -5 0 5 10 20 30 40 45\n-2 1 2 3 4 5 6 7 8 9\n0 3 1 4 1 5 9 2 6 5\n\
+             3 5 8 9 7 9 3 2 3 8\n4 4 6 2 6 4 3 3 8 3</tableData></table>",
+        );
+        let mut keys: Vec<f64> = (-40..=180).map(|i| f64::from(i) * 0.3).collect();
+        for b in [-10.0f64, -2.0, 0.0, 0.3, 2.0, 3.0, 4.0, 7.0, 45.0] {
+            keys.extend([b, b + 1e-12, b - 1e-12, b + 1e-6]);
+        }
+        let (mut answered, mut declined) = (0, 0);
+        for tb in [&d1, &d2] {
+            for &k0 in &keys {
+                for &k1 in keys.iter().step_by(7) {
+                    let k = [k0, k1];
+                    let ks = &k[..tb.dims()];
+                    let (mut g, mut lo, mut hi) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+                    let m = tb.dims();
+                    match tb.value_grad_off_breakpoints(ks, &mut g[..m]) {
+                        Some(v) => {
+                            answered += 1;
+                            tb.grad_side(ks, &mut lo[..m], false);
+                            tb.grad_side(ks, &mut hi[..m], true);
+                            assert_eq!(v.to_bits(), tb.lookup(ks).to_bits(), "{ks:?}");
+                            assert_eq!(g, lo, "{ks:?}");
+                            assert_eq!(g, hi, "{ks:?}");
+                        }
+                        None => declined += 1,
+                    }
+                }
+            }
+        }
+        assert!(
+            answered > declined,
+            "{answered} answered, {declined} declined"
+        );
+        assert!(declined > 0);
     }
 
     #[test]
