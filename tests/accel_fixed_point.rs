@@ -142,6 +142,47 @@ fn a_workspace_gives_what_a_fresh_one_gives_whatever_came_before() {
     assert_eq!(in_ws(&mut ws, &x, &c), want, "after the Jacobian");
 }
 
+/// A perturbed function (`Aircraft::perturb_function`, the uncertainty studies' knob) is
+/// perturbed in the fixed point's cut passes too: the f16 with its horizontal-tail lift
+/// `aero/coefficient/CLDh` (downstream of its g-command loop) scaled by 1.3 gives, at
+/// and off its trim, what whole passes give, to the bit, and not what the unperturbed
+/// model gives. A workspace that last evaluated the unperturbed model at the same
+/// inputs gives the perturbed model's evaluation (its memo belongs to the model it was
+/// made with: `Compiled::generation`).
+#[test]
+#[cfg_attr(
+    fq_no_jsbsim,
+    ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
+)]
+fn a_perturbed_function_is_perturbed_in_the_cut_passes() {
+    let Some(root) = common::jsbsim_root_or_skip("accel_fixed_point") else {
+        return;
+    };
+    let ac = Aircraft::load(&root.join("aircraft/f16/f16.xml")).unwrap();
+    let ctx = common::jsbsim_context(&ac);
+    let t = trim(&ctx, TrimSpec::level(20_000.0 * FT, SpeedSpec::Mach(0.70))).unwrap();
+    assert!(t.converged(), "{:?}", t.status);
+    let mut off = t.state;
+    off[4] += 0.05;
+    off[1] += 2.0;
+    let mut perturbed = ac.clone();
+    perturbed
+        .perturb_function("aero/coefficient/CLDh", 1.3, 0.0)
+        .unwrap();
+    let ctx_p = common::jsbsim_context(&perturbed);
+    for x in [t.state, off] {
+        same_both_ways(&ctx_p, &x, &t.controls, "f16 with CLDh x 1.3");
+        let mut ws = ctx.model.workspace();
+        let (d0, _) = derivative(&ctx, &mut ws, &x, &t.controls, 0.0, 0.0, [0.0; 3]);
+        // the same workspace, the perturbed model: not the memo of the other one
+        let (d1, _) = derivative(&ctx_p, &mut ws, &x, &t.controls, 0.0, 0.0, [0.0; 3]);
+        let mut fresh = ctx_p.model.workspace();
+        let (d2, _) = derivative(&ctx_p, &mut fresh, &x, &t.controls, 0.0, 0.0, [0.0; 3]);
+        assert_eq!(d1, d2, "a workspace of the unperturbed model");
+        assert_ne!(d0, d2, "the perturbation moves the state derivative");
+    }
+}
+
 /// A statement that overwrites an input (here an FCS function writing the pitch-trim
 /// command, which every pass sets first) is rerun by the cut passes even though it reads
 /// no acceleration: otherwise the passes after the first would see the input's value

@@ -214,6 +214,9 @@ pub struct Compiled {
     /// first reruns (the statements that read, directly or not, an acceleration or a
     /// value of the pass before); the rest keep their values from the pass before.
     pub accel_ops: [Vec<Op>; 2],
+    /// This model's version among all models compiled or changed in this process (a
+    /// workspace's memo of a fixed point belongs to one: [`FixedPointMemo`]).
+    pub generation: u64,
     /// Every property a statement of phases 0 to 2 or an engine writes, sorted (a held
     /// input on one of them turns the cut passes off).
     pub stmt_targets: Vec<usize>,
@@ -496,8 +499,9 @@ impl Compiled {
     /// instead; a property that no statement writes (a constant) is patched in the
     /// initial values. Returns how many statements were changed (0 for a constant).
     pub fn perturb_property(&mut self, idx: usize, scale: f64, offset: f64) -> usize {
-        let mut n = 0;
-        for ops in self.ops.iter_mut() {
+        self.generation = next_generation();
+        let patch = |ops: &mut Vec<Op>| {
+            let mut n = 0;
             let mut k = 0;
             while k < ops.len() {
                 if ops[k] == Op::Store(idx as u32) {
@@ -509,6 +513,12 @@ impl Compiled {
                     k += 1;
                 }
             }
+            n
+        };
+        let n: usize = self.ops.iter_mut().map(patch).sum();
+        // the fixed point's cut passes rerun copies of some of those statements
+        for ops in self.accel_ops.iter_mut() {
+            patch(ops);
         }
         if n == 0 {
             for v in [&mut self.initial, &mut self.fresh] {
@@ -536,6 +546,7 @@ impl Compiled {
 
     /// Set the totals and refresh the mass-dependent constants.
     pub fn set_mass(&mut self, w: f64, cg: [f64; 3], j: M3) {
+        self.generation = next_generation();
         self.weight_lbs = w;
         self.cg_in = cg;
         self.j = j;
@@ -850,7 +861,7 @@ impl Compiled {
         let key = (self.reads_accel
             && !self.back_reads
             && self.steady_load(ws.steady, load.as_ref()).is_none())
-        .then(|| memo_key(s, c, ws, load.as_ref()));
+        .then(|| memo_key(self.generation, s, c, ws, load.as_ref()));
         if let (Some(k), Some(m)) = (&key, &memo)
             && *k == m.key
         {
@@ -1379,6 +1390,12 @@ impl Compiled {
     }
 }
 
+/// A fresh [`Compiled::generation`].
+pub(crate) fn next_generation() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
 /// The last fixed-point evaluation in a workspace ([`Workspace`]'s memo): its inputs bit
 /// for bit ([`memo_key`]), its result and the accelerations its last pass read.
 #[derive(Debug, Clone)]
@@ -1389,10 +1406,18 @@ pub(crate) struct FixedPointMemo {
 }
 
 /// Everything a fixed-point evaluation ([`Compiled::evaluate_f64`] without a steady
-/// load in use) depends on, bit for bit: the air state, the controls, the workspace's
-/// settings and inputs, and the load its fixed point starts from.
-fn memo_key(s: &AirState, c: &Controls, ws: &Workspace, load: Option<&SteadyLoad>) -> Vec<u64> {
+/// load in use) depends on, bit for bit: the model's generation, the air state, the
+/// controls, the workspace's settings and inputs, and the load its fixed point starts
+/// from.
+fn memo_key(
+    generation: u64,
+    s: &AirState,
+    c: &Controls,
+    ws: &Workspace,
+    load: Option<&SteadyLoad>,
+) -> Vec<u64> {
     let mut k = Vec::with_capacity(64);
+    k.push(generation);
     let a = &s.air;
     k.extend(
         [s.altitude, s.alpha_dot, s.beta_dot]

@@ -157,6 +157,7 @@ fn build_root(mut root: Node, path: &Path, budget: &mut Budget) -> Result<Aircra
         tables: std::sync::Arc::new(b.tables),
         ops: sched.ops,
         accel_ops: sched.accel_ops,
+        generation: super::compiled::next_generation(),
         back_reads: sched.back_reads,
         stmt_targets: sched.targets,
         max_depth: sched.max_depth,
