@@ -68,6 +68,21 @@ fn cut_fixed_point_passes_equal_whole_ones_to_the_bit() {
     }
 }
 
+/// The f16, its trim at the benchmark point (20 000 ft, M 0.70) and a state off it (pitch
+/// rate +0.05 rad/s, side velocity +2 m/s), where the fixed point takes several passes;
+/// `None` without the JSBSim venv.
+fn f16_off_trim() -> Option<(Aircraft, fq::trim::TrimPoint, fq::eom::StateVec)> {
+    let root = common::jsbsim_root_or_skip("accel_fixed_point")?;
+    let ac = Aircraft::load(&root.join("aircraft/f16/f16.xml")).unwrap();
+    let ctx = common::jsbsim_context(&ac);
+    let t = trim(&ctx, TrimSpec::level(20_000.0 * FT, SpeedSpec::Mach(0.70))).unwrap();
+    assert!(t.converged(), "{:?}", t.status);
+    let mut x = t.state;
+    x[4] += 0.05;
+    x[1] += 2.0;
+    Some((ac, t, x))
+}
+
 /// A workspace remembers its last fixed point (`Workspace`'s memo), so that the same
 /// inputs again skip the passes. Whatever came before in a workspace, an evaluation gives
 /// what a fresh workspace gives, to the bit: the same state again (the memo), a control
@@ -81,16 +96,10 @@ fn cut_fixed_point_passes_equal_whole_ones_to_the_bit() {
     ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
 )]
 fn a_workspace_gives_what_a_fresh_one_gives_whatever_came_before() {
-    let Some(root) = common::jsbsim_root_or_skip("accel_fixed_point") else {
+    let Some((ac, t, x)) = f16_off_trim() else {
         return;
     };
-    let ac = Aircraft::load(&root.join("aircraft/f16/f16.xml")).unwrap();
     let ctx = common::jsbsim_context(&ac);
-    let t = trim(&ctx, TrimSpec::level(20_000.0 * FT, SpeedSpec::Mach(0.70))).unwrap();
-    assert!(t.converged(), "{:?}", t.status);
-    let mut x = t.state;
-    x[4] += 0.05;
-    x[1] += 2.0;
     let c = t.controls.clone();
     let mut c2 = c.clone();
     c2.elevator = c.elevator * (1.0 + 1e-9);
@@ -155,16 +164,10 @@ fn a_workspace_gives_what_a_fresh_one_gives_whatever_came_before() {
     ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
 )]
 fn a_perturbed_function_is_perturbed_in_the_cut_passes() {
-    let Some(root) = common::jsbsim_root_or_skip("accel_fixed_point") else {
+    let Some((ac, t, off)) = f16_off_trim() else {
         return;
     };
-    let ac = Aircraft::load(&root.join("aircraft/f16/f16.xml")).unwrap();
     let ctx = common::jsbsim_context(&ac);
-    let t = trim(&ctx, TrimSpec::level(20_000.0 * FT, SpeedSpec::Mach(0.70))).unwrap();
-    assert!(t.converged(), "{:?}", t.status);
-    let mut off = t.state;
-    off[4] += 0.05;
-    off[1] += 2.0;
     let mut perturbed = ac.clone();
     perturbed
         .perturb_function("aero/coefficient/CLDh", 1.3, 0.0)

@@ -518,22 +518,19 @@ fn bad_sets_get_located_errors() {
     // first through importer_survives_mutated_sets)
     let gmas = std::fs::read_to_string(good.join("gmas.cfg")).unwrap();
     let key_line = |k: &str| gmas.lines().position(|l| l.starts_with(k)).unwrap();
-    let d = fresh("ixx");
-    edit_line(&d.join("gmas.cfg"), key_line("Ixx"), |_| "Ixx = 0".into());
-    expect_located(
-        &d,
-        "gmas.cfg",
-        Some(key_line("Ixx") + 1),
-        "a moment of inertia must be positive",
-    );
-    let d = fresh("ixz");
-    edit_line(&d.join("gmas.cfg"), key_line("Ixz"), |_| "Ixz = 2e7".into());
-    expect_located(
-        &d,
-        "gmas.cfg",
-        Some(key_line("Ixz") + 1),
-        "not positive definite",
-    );
+    for (name, key, line, needle) in [
+        (
+            "ixx",
+            "Ixx",
+            "Ixx = 0",
+            "a moment of inertia must be positive",
+        ),
+        ("ixz", "Ixz", "Ixz = 2e7", "not positive definite"),
+    ] {
+        let d = fresh(name);
+        edit_line(&d.join("gmas.cfg"), key_line(key), |_| line.into());
+        expect_located(&d, "gmas.cfg", Some(key_line(key) + 1), needle);
+    }
     for n in [
         "missing", "ragged", "word", "nan", "hole", "hole2", "count", "ixx", "ixz",
     ] {

@@ -543,7 +543,7 @@ fn rigid_columns(
                 // gust column whose velocity's state column is taken too follows from it
                 // (`gust_from_state`) without evaluations of its own
                 let cols = kinked_columns(j.kinked);
-                let sided = one_sided_columns(ev, x0, c0, &cols);
+                let mut sided = one_sided_columns(ev, x0, c0, &cols);
                 let mut f0 = None;
                 for (i, &(kind, k, col)) in cols.iter().enumerate() {
                     if kind == 1 && k >= 4 {
@@ -551,29 +551,21 @@ fn rigid_columns(
                         // state column, from which it follows below
                         continue;
                     }
-                    if let Some(c) = &sided[i] {
-                        let e = c.abs() * EXACT_ROUNDING;
-                        match kind {
-                            0 => {
-                                a.set_column(col, c);
-                                ae.set_column(col, &e);
-                            }
-                            1 => {
-                                b.set_column(col, c);
-                                be.set_column(col, &e);
-                            }
-                            2 => fa = c.clone(),
-                            _ => fb = c.clone(),
+                    let (c, e) = match sided[i].take() {
+                        Some(c) => {
+                            let e = c.abs() * EXACT_ROUNDING;
+                            (c, e)
                         }
-                        continue;
-                    }
-                    let f0 = *f0.get_or_insert_with(|| ev.f(x0, c0, &[0.0; 7], 0.0, 0.0));
-                    let h = match kind {
-                        0 => hx[k] * s,
-                        1 => hu[k] * s,
-                        _ => 1e-4 * s,
+                        None => {
+                            let f0 = *f0.get_or_insert_with(|| ev.f(x0, c0, &[0.0; 7], 0.0, 0.0));
+                            let h = match kind {
+                                0 => hx[k] * s,
+                                1 => hu[k] * s,
+                                _ => 1e-4 * s,
+                            };
+                            fd_column(ev, x0, c0, &f0, kind, k, h)
+                        }
                     };
-                    let (c, e) = fd_column(ev, x0, c0, &f0, kind, k, h);
                     match kind {
                         0 => {
                             a.set_column(col, &c);

@@ -124,6 +124,26 @@ fn cell_off_breakpoints(x: &[f64], k: f64) -> Option<(usize, f64, f64)> {
     Some((i, f, if span > 0.0 { 1.0 / span } else { 0.0 }))
 }
 
+/// The value and the slopes (along the row key, then the column key) of a 2-D table
+/// `z` (`nr` rows, `nc` columns, row-major) in one cell: `(index, fraction, fraction's
+/// derivative)` on each axis, index 0 on a single-breakpoint axis. [`Table::lookup`]'s
+/// arithmetic, so the value is its, bit for bit.
+fn bilinear(
+    z: &[f64],
+    nr: usize,
+    nc: usize,
+    (r, fr, dr): (usize, f64, f64),
+    (c, fc, dc): (usize, f64, f64),
+) -> (f64, [f64; 2]) {
+    let c1 = if nc > 1 { c + 1 } else { c };
+    let r1 = if nr > 1 { r + 1 } else { r };
+    let da = z[r1 * nc + c] - z[r * nc + c];
+    let db = z[r1 * nc + c1] - z[r * nc + c1];
+    let a = z[r * nc + c] + fr * da;
+    let b = z[r * nc + c1] + fr * db;
+    (a + fc * (b - a), [(da + fc * (db - da)) * dr, (b - a) * dc])
+}
+
 impl Table {
     /// Number of keys this table takes.
     pub fn dims(&self) -> usize {
@@ -225,24 +245,16 @@ impl Table {
                 } else {
                     (0, 0.0, 0.0)
                 };
-                let c1 = if nc > 1 { c + 1 } else { c };
-                let (r, fr, dr) = if rows.len() > 1 {
+                let rc = if rows.len() > 1 {
                     cell_off_breakpoints(rows, key(0))?
                 } else {
                     (0, 0.0, 0.0)
                 };
-                let r1 = if rows.len() > 1 { r + 1 } else { r };
-                let da = z[r1 * nc + c] - z[r * nc + c];
-                let db = z[r1 * nc + c1] - z[r * nc + c1];
-                let a = z[r * nc + c] + fr * da;
-                let b = z[r * nc + c1] + fr * db;
-                if let Some(g) = grad.get_mut(0) {
-                    *g = (da + fc * (db - da)) * dr;
+                let (v, g2) = bilinear(z, rows.len(), nc, rc, (c, fc, dc));
+                for (g, d) in grad.iter_mut().zip(g2) {
+                    *g = d;
                 }
-                if let Some(g) = grad.get_mut(1) {
-                    *g = (b - a) * dc;
-                }
-                Some(a + fc * (b - a))
+                Some(v)
             }
             Table::Nd { .. } | Table::Scattered(_) => None,
         }
@@ -299,22 +311,14 @@ impl Table {
                 } else {
                     (0, 0.0, 0.0)
                 };
-                let c1 = if nc > 1 { c + 1 } else { c };
-                let (r, fr, dr) = if rows.len() > 1 {
+                let rc = if rows.len() > 1 {
                     cell(rows, key(0))
                 } else {
                     (0, 0.0, 0.0)
                 };
-                let r1 = if rows.len() > 1 { r + 1 } else { r };
-                let a = z[r * nc + c] + fr * (z[r1 * nc + c] - z[r * nc + c]);
-                let b = z[r * nc + c1] + fr * (z[r1 * nc + c1] - z[r * nc + c1]);
-                let da = z[r1 * nc + c] - z[r * nc + c];
-                let db = z[r1 * nc + c1] - z[r * nc + c1];
-                if let Some(g) = grad.get_mut(0) {
-                    *g = (da + fc * (db - da)) * dr;
-                }
-                if let Some(g) = grad.get_mut(1) {
-                    *g = (b - a) * dc;
+                let (_, g2) = bilinear(z, rows.len(), nc, rc, (c, fc, dc));
+                for (g, v) in grad.iter_mut().zip(g2) {
+                    *g = v;
                 }
             }
             Table::Nd { bp, sub } => {
