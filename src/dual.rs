@@ -301,6 +301,71 @@ thread_local! {
     static KINKS: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
     static JUMPS: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
     static ONE_SIDED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    static KINK_KEYS: std::cell::RefCell<KinkKeys> =
+        const { std::cell::RefCell::new(KinkKeys { keys: Vec::new(), complete: true }) };
+}
+
+/// At most this many distinct kinked keys' tangents are kept ([`take_kink_keys`]); past
+/// it the record is incomplete.
+const KEPT_KINK_KEYS: usize = 32;
+
+/// The tangents (one per [`Tangent`] lane) of the keys that met a kink or a jump in the
+/// evaluations on this thread since the record was last taken ([`take_kink_keys`]): what
+/// [`take_kinks`]' lane mask is the union of, kept whole so that a caller can tell a
+/// direction along which no kinked key moves (a change of α at constant airspeed leaves
+/// a Mach breakpoint where it is).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct KinkKeys {
+    keys: Vec<[f64; LANES]>,
+    /// Whether every kink since the last take is in `keys` (false past
+    /// [`KEPT_KINK_KEYS`] keys, or after [`restore_kinks`] put back a mask without them).
+    complete: bool,
+}
+
+impl KinkKeys {
+    /// Whether some kinked key moves along the lane direction `d` (tangent·d not zero to
+    /// within 1e-12 of the sum of the magnitudes of its terms, the rounding of a key whose
+    /// tangent is exactly orthogonal to `d`), or the record is incomplete.
+    pub fn moves_along(&self, d: &[f64; LANES]) -> bool {
+        !self.complete
+            || self.keys.iter().any(|t| {
+                let (dot, mag) = t.iter().zip(d).fold((0.0f64, 0.0f64), |(s, m), (a, b)| {
+                    (s + a * b, m + (a * b).abs())
+                });
+                let tol = 1e-12 * mag;
+                dot.is_nan() || tol.is_nan() || dot.abs() > tol
+            })
+    }
+}
+
+/// The record of kinked keys ([`KinkKeys`]) since the last call, and reset (with
+/// [`take_kinks`], which resets it too).
+pub fn take_kink_keys() -> KinkKeys {
+    KINK_KEYS.with(|c| {
+        std::mem::replace(
+            &mut *c.borrow_mut(),
+            KinkKeys {
+                keys: Vec::new(),
+                complete: true,
+            },
+        )
+    })
+}
+
+fn record_kink_key(d: &[f64]) {
+    KINK_KEYS.with(|c| {
+        let mut r = c.borrow_mut();
+        if r.keys.iter().any(|k| k.as_slice() == d) {
+            return;
+        }
+        if r.keys.len() >= KEPT_KINK_KEYS || d.len() != LANES {
+            r.complete = false;
+            return;
+        }
+        let mut t = [0.0; LANES];
+        t.copy_from_slice(d);
+        r.keys.push(t);
+    });
 }
 
 /// [`Scalar::chain_n`] with the mean of the slopes `left` and `right` of each key (the
@@ -317,6 +382,10 @@ fn chain_mean<S: Scalar>(f: f64, left: &[f64], right: &[f64], keys: &[S]) -> S {
 /// Add `mask` to the record [`take_kinks`] returns (a caller that took it aside).
 pub fn restore_kinks(mask: u32) {
     KINKS.with(|c| c.set(c.get() | mask));
+    if mask != 0 {
+        // the keys behind the mask are not put back
+        KINK_KEYS.with(|c| c.borrow_mut().complete = false);
+    }
 }
 
 /// The lanes along which the evaluations on this thread met a jump (a discontinuity,
@@ -358,6 +427,7 @@ fn one_sided() -> bool {
 /// derivative is not defined, and the exact Jacobian's caller takes finite differences
 /// for those lanes (`linearise`).
 pub fn take_kinks() -> u32 {
+    take_kink_keys();
     KINKS.with(|c| c.replace(0))
 }
 
@@ -708,6 +778,7 @@ impl<const N: usize> Scalar for Dual<N> {
         let m = self.moving_lanes();
         if m != 0 {
             KINKS.with(|c| c.set(c.get() | m));
+            record_kink_key(&self.d);
         }
     }
     fn mark_jump(self) {
@@ -779,6 +850,44 @@ mod tests {
 
     /// Central differences at h = 1e-6 on functions of order 1 are good to about 1e-9.
     const FD_AGREEMENT: f64 = 1e-8;
+
+    /// The kinked keys' record tells a direction a kinked key moves along from one it
+    /// does not: a key u + 2w (lanes 1 and 3) on a clamp's bound moves along u and w but
+    /// not along (−2, 0, 1) nor v; an |x| at 0 on lane 2 adds v. Past the kept number of
+    /// keys the record is incomplete, and every direction counts as moved along.
+    #[test]
+    fn kinked_keys_tell_the_directions_they_move_along() {
+        let along = |u: f64, v: f64, w: f64| {
+            let mut d = [0.0; LANES];
+            d[1..4].copy_from_slice(&[u, v, w]);
+            d
+        };
+        take_kinks();
+        let mut k = Tangent::var(0.5, 1);
+        k.d[3] = 2.0;
+        let _ = k.clamp_s(Tangent::cst(0.5), Tangent::cst(1.0));
+        let keys = take_kink_keys();
+        assert!(keys.moves_along(&along(1.0, 0.0, 0.0)));
+        assert!(keys.moves_along(&along(0.0, 0.0, 1.0)));
+        assert!(!keys.moves_along(&along(-2.0, 0.0, 1.0)));
+        assert!(!keys.moves_along(&along(0.0, 1.0, 0.0)));
+        let _ = k.clamp_s(Tangent::cst(0.5), Tangent::cst(1.0));
+        let _ = Tangent::var(0.0, 2).abs();
+        let keys = take_kink_keys();
+        assert!(keys.moves_along(&along(0.0, 1.0, 0.0)));
+        assert!(!keys.moves_along(&along(-2.0, 0.0, 1.0)));
+        for i in 0..=KEPT_KINK_KEYS {
+            let mut t = Tangent::var(0.0, 1);
+            t.d[1] = 1.0 + i as f64;
+            let _ = t.abs();
+        }
+        assert!(take_kink_keys().moves_along(&along(0.0, 1.0, 0.0)));
+        // take_kinks resets the record with the mask
+        take_kinks();
+        let _ = Tangent::var(0.0, 2).abs();
+        assert_eq!(take_kinks(), 1 << 2);
+        assert!(!take_kink_keys().moves_along(&along(0.0, 1.0, 0.0)));
+    }
 
     fn check(f: impl Fn(Dual<2>, Dual<2>) -> Dual<2>, g: impl Fn(f64, f64) -> f64, x: f64, y: f64) {
         let r = f(Dual::var(x, 0), Dual::var(y, 1));

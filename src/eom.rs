@@ -186,6 +186,7 @@ pub enum FcsDynamics {
 }
 
 /// Everything [`derivative`] needs besides the state.
+#[derive(Clone)]
 pub struct Context<'a> {
     /// The model.
     pub model: &'a dyn FlightModel,
@@ -428,11 +429,52 @@ pub struct Jacobian {
     pub force_dx: [[f64; N_STATES]; 3],
     /// ∂Fᵢ/∂uⱼ for the four controls of [`Jacobian::du`].
     pub force_du: [[f64; 4]; 3],
+    /// ∂/∂xⱼ of the aerodynamic body force (rows 0-2, N per state unit) and moment about
+    /// the CG (rows 3-5, N·m per state unit): [`crate::model::Evaluation::aero_force`]
+    /// and [`crate::model::Evaluation::aero_moment`] (what the static checks and n/α
+    /// differentiate, [`Jacobian::aero_wind_slopes`]).
+    pub aero_dx: [[f64; N_STATES]; 6],
     /// The [`crate::dual::lane`]s along which the model met a kink or a jump exactly at
     /// the point (bit i for lane i; [`crate::dual::take_kinks`]): their derivatives are
     /// the mean of the one-sided ones, which a composition of kinks (sign(β)·f(|β|)) can
     /// get wrong; the linearisation takes finite differences for those columns.
     pub kinked: u32,
+    /// The tangents of the keys behind [`Jacobian::kinked`]: a direction along which
+    /// none of them moves is differentiable there ([`Jacobian::aero_wind_slopes`]).
+    pub kink_keys: crate::dual::KinkKeys,
+}
+
+impl Jacobian {
+    /// The derivatives of the aerodynamic force and moment ([`Jacobian::aero_dx`], the
+    /// same six rows) with respect to the angle of attack and to the sideslip (rad) at
+    /// constant true airspeed, the Euler angles, rates and altitude held, at the state
+    /// `x` the Jacobian was taken at: along ∂(u, v, w)/∂α = (−w, 0, u) and
+    /// ∂(u, v, w)/∂β = (−u·v, u² + w², −w·v)/√(u² + w²). Each is `None` where a key that
+    /// met a kink or a jump exactly there moves along the direction
+    /// ([`Jacobian::kink_keys`]; in symmetric flight most models' |β| kinks at β = 0, on
+    /// the β direction; a Mach breakpoint moves along neither): the callers then take
+    /// central differences, whose stencil straddles it.
+    pub fn aero_wind_slopes(&self, x: &StateVec) -> (Option<[f64; 6]>, Option<[f64; 6]>) {
+        use crate::dual::lane;
+        let (u, v, w) = (x[idx::U], x[idx::V], x[idx::W]);
+        let uw = (u * u + w * w).sqrt();
+        if uw <= 0.0 || !uw.is_finite() {
+            return (None, None);
+        }
+        let along = |d: [f64; 3]| -> Option<[f64; 6]> {
+            let mut lanes = [0.0; crate::dual::LANES];
+            lanes[lane::UVW..lane::UVW + 3].copy_from_slice(&d);
+            if self.kink_keys.moves_along(&lanes) {
+                return None;
+            }
+            let s: [f64; 6] = std::array::from_fn(|a| {
+                let r = &self.aero_dx[a];
+                r[idx::U] * d[0] + r[idx::V] * d[1] + r[idx::W] * d[2]
+            });
+            s.iter().all(|v| v.is_finite()).then_some(s)
+        };
+        (along([-w, 0.0, u]), along([-u * v / uw, uw, -w * v / uw]))
+    }
 }
 
 /// A direction in which [`one_sided_derivatives`] differentiates ẋ: a change of the
@@ -557,6 +599,7 @@ pub fn jacobian(ctx: &Context, ws: &mut Workspace, x: &StateVec, u: &Controls) -
     put_steady_load(ctx, ws, &xs, |t| t);
     crate::dual::take_kinks();
     let ev = ctx.model.evaluate_dual(ws, &s, u)?;
+    let kink_keys = crate::dual::take_kink_keys();
     let kinked = crate::dual::take_kinks();
     let (f, m) = (ev.force(), ev.moment());
     let xd = rigid_body_s(&ctx.body, ctx.gravity, &xs, f, m);
@@ -576,8 +619,22 @@ pub fn jacobian(ctx: &Context, ws: &mut Workspace, x: &StateVec, u: &Controls) -
         d_beta_dot: xd.map(|v| v.d[lane::BETA_DOT]),
         force_dx: [[0.0; N_STATES]; 3],
         force_du: [[0.0; 4]; 3],
+        aero_dx: [[0.0; N_STATES]; 6],
         kinked,
+        kink_keys,
     };
+    for (a, fa) in ev
+        .aero_force
+        .iter()
+        .chain(ev.aero_moment.iter())
+        .enumerate()
+    {
+        for j in 0..N_STATES {
+            if let Some(l) = state_lane(j) {
+                jac.aero_dx[a][j] = fa.d[l];
+            }
+        }
+    }
     for (a, fa) in f.iter().enumerate() {
         for j in 0..N_STATES {
             if let Some(l) = state_lane(j) {

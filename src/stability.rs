@@ -3,7 +3,7 @@
 //! Cnβ > 0 and Clβ < 0. Coefficients are aerodynamic only, moments about the CG,
 //! stability axes, controls fixed at their trim values.
 
-use crate::eom::{self, Context, idx};
+use crate::eom::{self, Context, JacobianMethod, idx};
 use crate::model::Evaluation;
 use crate::trim::TrimPoint;
 use serde::{Deserialize, Serialize};
@@ -72,8 +72,46 @@ fn coeffs(ctx: &Context, ev: &Evaluation) -> Coeffs {
     }
 }
 
-/// Evaluate the static checks at a converged trim.
+/// The derivatives of [`coeffs`] along a change of the state with the aerodynamic force
+/// and moment changing by `dfm` (rows as [`eom::Jacobian::aero_dx`]) and the angle of
+/// attack by `d_alpha` (1 along α, 0 along β), the dynamic pressure held (a change of α
+/// or β at constant airspeed and altitude).
+fn coeff_slopes(ctx: &Context, ev: &Evaluation, dfm: &[f64; 6], d_alpha: f64) -> Coeffs {
+    let m = &ctx.model.metrics();
+    let qs = ev.qbar * m.wing_area;
+    let (sa, ca) = ev.alpha.sin_cos();
+    let (f, mo) = (ev.aero_force, ev.aero_moment);
+    let (df, dm) = ([dfm[0], dfm[1], dfm[2]], [dfm[3], dfm[4], dfm[5]]);
+    let lift = df[0] * sa - df[2] * ca + (f[0] * ca + f[2] * sa) * d_alpha;
+    let drag = -df[0] * ca - df[2] * sa + (f[0] * sa - f[2] * ca) * d_alpha;
+    let l_s = dm[0] * ca + dm[2] * sa + (-mo[0] * sa + mo[2] * ca) * d_alpha;
+    let n_s = -dm[0] * sa + dm[2] * ca - (mo[0] * ca + mo[2] * sa) * d_alpha;
+    Coeffs {
+        cl: lift / qs,
+        cd: drag / qs,
+        cm: dm[1] / (qs * m.chord),
+        cl_roll: l_s / (qs * m.wingspan),
+        cn: n_s / (qs * m.wingspan),
+    }
+}
+
+/// Evaluate the static checks at a converged trim. The slopes (dCm/dCL, the secant's first
+/// dCL/dα, Cnβ, Clβ) are exact in straight flight, from the trim's own Jacobian
+/// ([`eom::Jacobian::aero_wind_slopes`]: no evaluation of the model); in a turn, through a
+/// kink on a velocity lane the slope's direction moves (Cnβ and Clβ in symmetric flight
+/// on most models, whose |β| kinks at 0) or with `--jacobian fd` they are central
+/// differences over ±1e-4 rad. Cm at CL = 0 is found by a secant on α, evaluating the model.
 pub fn static_stability(ctx: &Context, trim: &TrimPoint) -> StaticStability {
+    checks(ctx, trim, None)
+}
+
+/// [`static_stability`] with every slope by central differences over ±`h` rad, whatever
+/// the trim's Jacobian (the exact slopes' cross-check, tests/jacobian.rs).
+pub fn static_stability_fd(ctx: &Context, trim: &TrimPoint, h: f64) -> StaticStability {
+    checks(ctx, trim, Some(h))
+}
+
+fn checks(ctx: &Context, trim: &TrimPoint, fd_step: Option<f64>) -> StaticStability {
     let mut ws = ctx.model.workspace();
     let x0 = trim.state;
     let c = &trim.controls;
@@ -92,7 +130,7 @@ pub fn static_stability(ctx: &Context, trim: &TrimPoint) -> StaticStability {
         let (_, ev) = eom::derivative(ctx, ws, &x, c, 0.0, 0.0, [0.0; 3]);
         coeffs(ctx, &ev)
     };
-    let h = 1e-4;
+    let h = fd_step.unwrap_or(1e-4);
     // at the trim itself (straight flight: no rates to take out) the trim's own evaluation
     let straight = [idx::P, idx::Q, idx::R].iter().all(|&i| x0[i] == 0.0);
     let c0 = if straight {
@@ -100,12 +138,45 @@ pub fn static_stability(ctx: &Context, trim: &TrimPoint) -> StaticStability {
     } else {
         at(&mut ws, a0, b0)
     };
-    let cp = at(&mut ws, a0 + h, b0);
-    let cm_ = at(&mut ws, a0 - h, b0);
-    let dcm_dcl = (cp.cm - cm_.cm) / (cp.cl - cm_.cl);
+    // the slopes: exact, from the trim's own Jacobian, in straight flight (the state the
+    // checks perturb is the trim's); else central differences over ±h
+    let (da, db) = trim
+        .exact
+        .as_ref()
+        .filter(|_| straight && fd_step.is_none() && ctx.jacobian == JacobianMethod::Exact)
+        .and_then(|j| j.model_at(ctx, &x0, c))
+        .map_or((None, None), |j| j.aero_wind_slopes(&x0));
+    let (dcm_dcl, cl_alpha) = match da {
+        Some(d) => {
+            let k = coeff_slopes(ctx, &trim.evaluation, &d, 1.0);
+            (k.cm / k.cl, k.cl)
+        }
+        None => {
+            let cp = at(&mut ws, a0 + h, b0);
+            let cm_ = at(&mut ws, a0 - h, b0);
+            (
+                (cp.cm - cm_.cm) / (cp.cl - cm_.cl),
+                crate::fd::central(cp.cl, cm_.cl, h),
+            )
+        }
+    };
+    let (cn_beta, cl_beta) = match db {
+        Some(d) => {
+            let k = coeff_slopes(ctx, &trim.evaluation, &d, 0.0);
+            (k.cn, k.cl_roll)
+        }
+        None => {
+            let bp = at(&mut ws, a0, b0 + h);
+            let bm = at(&mut ws, a0, b0 - h);
+            (
+                crate::fd::central(bp.cn, bm.cn, h),
+                crate::fd::central(bp.cl_roll, bm.cl_roll, h),
+            )
+        }
+    };
     // Cm at CL = 0: secant on alpha from the trim.
     let mut al = a0;
-    let mut cl_a = crate::fd::central(cp.cl, cm_.cl, h);
+    let mut cl_a = cl_alpha;
     let mut cm_zero = f64::NAN;
     // the coefficients at the last evaluated alpha: the next pass starts where this one
     // ended unless the clamp moved it (the evaluation is a function of alpha, so reusing
@@ -136,10 +207,6 @@ pub fn static_stability(ctx: &Context, trim: &TrimPoint) -> StaticStability {
             break;
         }
     }
-    let bp = at(&mut ws, a0, b0 + h);
-    let bm = at(&mut ws, a0, b0 - h);
-    let cn_beta = crate::fd::central(bp.cn, bm.cn, h);
-    let cl_beta = crate::fd::central(bp.cl_roll, bm.cl_roll, h);
     let sm = -dcm_dcl;
     let cg_x = ctx.model.mass().cg[0];
     let checks = vec![

@@ -265,3 +265,142 @@ fn exact_jacobian_is_continuous_across_the_f16_switch() {
     }
     println!("f16 on the switch: worst |Δ|/allowed {worst:.2}");
 }
+
+/// The static checks' slopes from the trim's exact Jacobian (`stability::static_stability`:
+/// dCm/dCL, Cnβ, Clβ; and the linearisation's n/α) against central differences: the
+/// slopes at steps [`STATIC_STEP`] and half of it, Richardson-extrapolated (the h²
+/// truncation term removed), for the slopes the Jacobian gives exactly (a direction
+/// along which a key that kinks at the point moves is differenced in both: in symmetric
+/// flight most models' Cnβ, Clβ). Measured worst: 1.9e-12 relative to the slope over 57
+/// exact slopes at the box wing's six points and the JSBSim fixtures' points, against up
+/// to 3.5e-9 for the difference at [`STATIC_STEP`] alone (the truncation the exact slopes
+/// remove); [`STATIC_AGREEMENT`] is five times that. n/α against the `--jacobian fd`
+/// central difference at 1e-5 rad (no extrapolation): measured worst 8.0e-12;
+/// [`N_ALPHA_AGREEMENT`] five times that.
+/// Not at the f16's [`SWITCH_POINT`]: there the difference is wrong, −12.1 g/rad against
+/// the exact +18.26. Its trim sits at Mach 0.90000000000000002, and the stencil's point at
+/// α + 1e-5 at the same airspeed rounds to Mach 0.90000000000000013, past the FCS's
+/// `mach gt 0.9` flap switch, so the lift jumps between the stencil's two points (the
+/// exact slope is the trim configuration's; before the exact n/α, `fq assess` reported
+/// the wrong one there).
+const STATIC_STEP: f64 = 1e-4;
+const STATIC_AGREEMENT: f64 = 1e-11;
+const N_ALPHA_AGREEMENT: f64 = 4e-11;
+
+/// Returns the worst relative disagreement of (the statics, n/α), and how many slopes
+/// were exact.
+fn static_slopes_agree(
+    name: &str,
+    ctx: Context,
+    t: &TrimPoint,
+    on_switch: bool,
+) -> (f64, f64, usize) {
+    use fq::stability::{static_stability, static_stability_fd};
+    let ctx = &ctx;
+    let exact = t
+        .exact
+        .as_ref()
+        .and_then(|j| j.model_at(ctx, &t.state, &t.controls))
+        .map_or((None, None), |j| j.aero_wind_slopes(&t.state));
+    let ex = static_stability(ctx, t);
+    let d1 = static_stability_fd(ctx, t, STATIC_STEP);
+    let d2 = static_stability_fd(ctx, t, STATIC_STEP / 2.0);
+    let value = |s: &fq::stability::StaticStability, id: &str| {
+        s.checks.iter().find(|c| c.id == id).unwrap().value
+    };
+    let mut worst: f64 = 0.0;
+    let mut compared = 0;
+    for (id, on) in [
+        ("dcm_dcl", exact.0.is_some()),
+        ("cn_beta", exact.1.is_some()),
+        ("cl_beta", exact.1.is_some()),
+    ] {
+        let (e, a, b) = (value(&ex, id), value(&d1, id), value(&d2, id));
+        if !on {
+            // differenced: the same stencil as static_stability_fd at the default step
+            assert_eq!(e.to_bits(), a.to_bits(), "{name} {id}");
+            continue;
+        }
+        let r = (4.0 * b - a) / 3.0;
+        let rel = (e - r).abs() / r.abs();
+        println!(
+            "{name} {id}: exact {e:.12e}, extrapolated {r:.12e} ({rel:.1e}); at h alone {:.1e}",
+            (a - r).abs() / r.abs()
+        );
+        assert!(
+            rel <= STATIC_AGREEMENT,
+            "{name} {id}: {e} against {r} ({rel:.2e})"
+        );
+        worst = worst.max(rel);
+        compared += 1;
+    }
+    let (lx, lf) = both(ctx.clone(), t);
+    let (nx, nf) = (lx.n_alpha_g_per_rad, lf.n_alpha_g_per_rad);
+    if on_switch {
+        println!("{name} n/alpha: exact {nx}, differenced {nf} (the switch point)");
+        return (worst, 0.0, compared);
+    }
+    let rel_n = (nx - nf).abs() / nf.abs();
+    assert!(
+        rel_n <= N_ALPHA_AGREEMENT,
+        "{name} n/alpha: {nx} against {nf} ({rel_n:.2e})"
+    );
+    (worst, rel_n, compared)
+}
+
+#[test]
+fn exact_static_slopes_match_extrapolated_differences() {
+    let ac = Aircraft::load(&common::repo("data/boxwing.xml")).unwrap();
+    let reference = common::fixture_repo("data/boxwing/reference.json");
+    let mut specs = vec![TrimSpec::level(12_880.0, SpeedSpec::Mach(0.76))];
+    for p in reference["jsbsim"]["take_off_landing"].as_array().unwrap() {
+        let mut spec = TrimSpec::level(
+            p["h_m"].as_f64().unwrap(),
+            SpeedSpec::Tas(p["vt_ms"].as_f64().unwrap()),
+        );
+        spec.controls.flaps = p["flaps_deg"].as_f64().unwrap() / 40.0;
+        spec.controls.gear = p["gear"].as_f64().unwrap();
+        specs.push(spec);
+    }
+    let (mut worst, mut worst_n, mut exact) = (0.0f64, 0.0f64, 0);
+    let mut tally = |(w, n, k): (f64, f64, usize)| {
+        worst = worst.max(w);
+        worst_n = worst_n.max(n);
+        exact += k;
+    };
+    for (i, spec) in specs.into_iter().enumerate() {
+        let ctx = Context::new(&ac).unwrap();
+        let t = trim(&ctx, spec).unwrap();
+        assert!(t.converged());
+        tally(static_slopes_agree(
+            &format!("boxwing point {i}"),
+            ctx,
+            &t,
+            false,
+        ));
+    }
+    if let Some(root) = common::jsbsim_root() {
+        for (name, fx, ac) in common::jsbsim_fixture_models(&root, "linear") {
+            let Ok(ac) = ac else { continue };
+            for p in fx["points"].as_array().unwrap() {
+                let mut spec = common::fixture_spec(&p["condition"]);
+                spec.lateral = fq::trim::Lateral::Sideslip(0.0);
+                let ctx = common::jsbsim_context(&ac);
+                let t = trim(&ctx, spec).unwrap();
+                if !t.converged() {
+                    continue;
+                }
+                let on_switch = name == SWITCH_POINT.0
+                    && p["condition"]["speed"]["mach"].as_f64() == Some(SWITCH_POINT.1);
+                tally(static_slopes_agree(
+                    &format!("{name} at {}", p["condition"]),
+                    common::jsbsim_context(&ac),
+                    &t,
+                    on_switch,
+                ));
+            }
+        }
+    }
+    println!("{exact} exact slopes; worst {worst:.2e}, n/alpha worst {worst_n:.2e}");
+    assert!(exact > 0);
+}

@@ -1090,10 +1090,27 @@ fn exact_columns(
     (a, a_err, b, b_err, f_ad, f_bd)
 }
 
-/// n/α (g/rad): the change of aerodynamic lift with α at constant speed, over the weight.
+/// n/α (g/rad): the change of aerodynamic lift with α at constant speed, over the weight:
+/// exact from the trim's Jacobian in straight flight ([`eom::Jacobian::aero_wind_slopes`]),
+/// else (a turn, a kink on the u or w lane, `--jacobian fd`) by central differences.
 fn n_alpha(ctx: &Context, ws: &mut Workspace, trim: &TrimPoint, g: f64) -> f64 {
     let x0 = trim.state;
     let (a0, b0) = (trim.evaluation.alpha, trim.evaluation.beta);
+    // exact, from the trim's own Jacobian, in straight flight (the lift below is taken at
+    // the trim's state then): L = Fx·sin α − Fz·cos α
+    let straight = [idx::P, idx::Q, idx::R].iter().all(|&i| x0[i] == 0.0);
+    if let Some(da) = trim
+        .exact
+        .as_ref()
+        .filter(|_| straight && ctx.jacobian == JacobianMethod::Exact)
+        .and_then(|j| j.model_at(ctx, &x0, &trim.controls))
+        .and_then(|j| j.aero_wind_slopes(&x0).0)
+    {
+        let (sa, ca) = a0.sin_cos();
+        let f = trim.evaluation.aero_force;
+        let dl = da[0] * sa - da[2] * ca + f[0] * ca + f[2] * sa;
+        return dl / (ctx.body.mass * g);
+    }
     let h = 1e-5;
     let lift = |ws: &mut Workspace, a: f64| {
         let x = eom::state_from_wind(
