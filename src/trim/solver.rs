@@ -14,9 +14,10 @@
 //! on at once. An unknown lying on its bound takes a one-sided column into the box
 //! (there only the inside slope matters, and a clip in the model can make the exact one
 //! zero). Several starting points are tried when the first does not converge (cold
-//! start only). Once a step is in Newton's region (it cut the largest residual tenfold)
-//! a run ends with chord steps on that step's Jacobian (`endgame`), each one plain
-//! evaluation. A warm start from a neighbour takes chord steps with the neighbour's
+//! start only). After each step of a cold run that lowered the cost, Broyden steps follow
+//! on that step's Jacobian, corrected by each step's change of the residuals (`endgame`),
+//! each one plain evaluation, for as long as each halves the largest residual; the next
+//! exact Jacobian is taken where they stop. A warm start from a neighbour takes chord steps with the neighbour's
 //! exact Jacobian first ([`solve_from`]). A model whose FCS reads accelerations is
 //! evaluated as at a steady state (`Options::steady`): the accelerations are those of the
 //! load that holds the state steady, in one pass, where its own evaluation solves a fixed
@@ -32,8 +33,8 @@ pub struct Options {
     pub tolerance: f64,
     /// Iteration limit per start.
     pub max_iterations: usize,
-    /// Whether a cold run ends with chord steps once in Newton's region (`endgame`);
-    /// off, every step takes a fresh Jacobian (for comparison).
+    /// Whether a cold run's steps are followed by Broyden steps (`endgame`); off, every
+    /// step takes a fresh Jacobian (for comparison).
     pub endgame: bool,
     /// Whether the runs evaluate the model as at a steady state where it has such
     /// evaluations ([`crate::model::FlightModel::steady_evaluations`]; see `workspace`):
@@ -280,9 +281,8 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
         // to first order (a constrained minimum with the residuals not met)
         let stationary = free.is_empty() || gf.amax() <= 1e-13 * jf.amax() * r.norm();
         let mut improved = false;
-        let amax_before = r.amax();
         // where this step starts (and its Jacobian was taken), kept when it is taken
-        let mut z_start: Option<Vec<f64>> = None;
+        let mut z_start: Option<(Vec<f64>, DVector<f64>)> = None;
         if !stationary {
             let jtj = &jtf * &jf;
             let nf = free.len();
@@ -304,8 +304,8 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
                     let cn = rn.norm_squared();
                     if cn < cost {
                         let rel = (cost - cn) / cost.max(1e-300);
-                        z_start = Some(std::mem::replace(&mut z, zn));
-                        r = rn;
+                        z_start =
+                            Some((std::mem::replace(&mut z, zn), std::mem::replace(&mut r, rn)));
                         cost = cn;
                         lambda = (lambda / 10.0).max(1e-12);
                         improved = true;
@@ -316,20 +316,18 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
                 lambda *= 10.0;
             }
         }
-        // in Newton's region (the step cut the largest residual tenfold) the rest is taken
-        // by chord steps with this Jacobian, each one plain evaluation where another
-        // iteration needs a dual-number one
-        if let Some(zj) = &z_start
+        // Broyden steps on this step's Jacobian, each one plain evaluation where another
+        // iteration needs a dual-number one, for as long as they halve the residual
+        if let Some((zj, rj)) = &z_start
             && opt.endgame
             && mode == JacMode::Exact
             && free.len() == n
             && eqs.len() == n
-            && r.amax() <= ENDGAME_ENTER * amax_before
             && r.amax() >= opt.tolerance
             && endgame(
                 p,
                 ws,
-                (&j, zj, &kinked),
+                (&j, zj, rj, &kinked),
                 &mut z,
                 &mut r,
                 &mut cost,
@@ -375,32 +373,41 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
     }
 }
 
-/// A Levenberg-Marquardt step that brings the largest scaled residual to at most this
-/// fraction of what it was is in Newton's region: the end game ([`endgame`]) follows.
-const ENDGAME_ENTER: f64 = 0.1;
-/// Each end-game step must bring the largest scaled residual to at most this fraction,
-/// else the iteration takes a fresh Jacobian (a dual-number evaluation costs several
-/// plain ones: 5 on the box wing, 10 on the f16).
-const ENDGAME_RATE: f64 = 0.1;
+/// Each Broyden step of the end game ([`endgame`]) must bring the largest scaled residual
+/// to at most this fraction, else the iteration takes a fresh Jacobian where it is (a
+/// dual-number evaluation costs several plain ones: 5 on the box wing, 10 on the f16).
+/// The f16 at 20 000 ft, Mach 0.7 from its first guess (throttle 0.6; its thrust is an
+/// S-shaped function of the throttle, steepest near the trim's 0.31): two
+/// Levenberg-Marquardt steps, then six Broyden steps (2.8e-2, 3.4e-3, 1.3e-4, 5.8e-7,
+/// 9.8e-11, 1.8e-16): two dual-number evaluations. The end game before, chord steps on
+/// a fixed Jacobian once a step cut the largest residual tenfold, took four
+/// Levenberg-Marquardt steps (0.15, 0.11, 1.0e-2, 1.3e-4: the local slope at the
+/// first step's throttle of 0.15 overshoots to 0.39) and six chord steps, to 3.7e-14.
+const ENDGAME_RATE: f64 = 0.5;
 
-/// The end game of a cold run: chord steps from `z` with the Jacobian `j` (scaled, square,
-/// every unknown free) of the step that got there, taken at `zj` with `kinked` its
-/// columns through a kink, on to [`CHORD_MARGIN`] of the tolerance. Near the solution a
-/// chord step contracts by about the relative change of the Jacobian since it was taken
-/// (the box wing's cruise from its first guess: two Levenberg-Marquardt steps to 1.6e-6,
-/// then 4 chord steps to 4e-15, where one more dual-number step would stop at 5e-11).
-/// Each step that lowers the cost is kept (`z`, `r`, `cost`, `it` updated); the end game stops at (and discards)
-/// one that does not, that contracts by less than [`ENDGAME_RATE`], that leaves the box,
-/// or that takes an unknown whose column met a kink across (or off) its value at `zj`,
-/// where the kink is: on the other side the mean of the one-sided slopes holds neither
-/// (an SDSA set's elevator table, kinked at the first guess's 0 and flat below it: a chord
-/// step from +0.003 took the elevator to -0.003, where it has no effect, and no start
-/// recovered). Returns whether any step was kept.
+/// The end game of a step of a cold run: Broyden steps from `z` (its residuals `r`) with
+/// the Jacobian `j` (scaled, square, every unknown free) of the step that got there from
+/// `zj` (residuals `rj`), with `kinked` its columns through a kink, on to
+/// [`CHORD_MARGIN`] of the tolerance. Each step's change of the residuals Δr corrects the
+/// Jacobian along the step Δz (Broyden's update, J += (Δr − J·Δz)·Δzᵀ/|Δz|², starting
+/// with the step from `zj` to `z`): the secant slopes where the one taken at `zj` has
+/// gone stale (an S-shaped thrust curve far from the solution), and near it a faster
+/// contraction than chord steps on `j` alone, which contract by the relative change of
+/// the Jacobian (the box wing's cruise: one Levenberg-Marquardt step, then five Broyden
+/// steps from 3.1e-5 to 1.8e-16, each about 300 times smaller, where it took two
+/// Levenberg-Marquardt steps to 1.6e-6 and four chord steps to 4e-15). Each step that lowers the cost is kept (`z`, `r`, `cost`,
+/// `it` updated); the end game stops at (and discards) one that does not, that contracts
+/// by less than [`ENDGAME_RATE`], that leaves the box, or that takes an unknown whose
+/// column met a kink across (or off) its value at `zj`, where the kink is: on the other
+/// side the mean of the one-sided slopes holds neither (an SDSA set's elevator table,
+/// kinked at the first guess's 0 and flat below it: a chord step from +0.003 took the
+/// elevator to -0.003, where it has no effect, and no start recovered). Returns whether
+/// any step was kept.
 #[allow(clippy::too_many_arguments)]
 fn endgame(
     p: &Problem,
     ws: &mut crate::model::Workspace,
-    (j, zj, kinked): (&DMatrix<f64>, &[f64], &[bool]),
+    (j, zj, rj, kinked): (&DMatrix<f64>, &[f64], &DVector<f64>, &[bool]),
     z: &mut Vec<f64>,
     r: &mut DVector<f64>,
     cost: &mut f64,
@@ -410,10 +417,21 @@ fn endgame(
     let eqs = p.equations();
     let sc = p.scales();
     let n = z.len();
-    let lu = j.clone().lu();
+    // Broyden's update: each step's change of the residuals corrects the Jacobian along
+    // that step (the secant condition J·Δz = Δr), starting with the step to z from zj
+    let mut jb = j.clone();
+    let broyden = |jb: &mut DMatrix<f64>, dz: &DVector<f64>, dr: &DVector<f64>| {
+        let dd = dz.norm_squared();
+        if dd > 0.0 && dd.is_finite() {
+            let miss = dr - &*jb * dz;
+            *jb += miss * (dz.transpose() / dd);
+        }
+    };
+    let dz0 = DVector::from_iterator(n, z.iter().zip(zj).map(|(a, b)| a - b));
+    broyden(&mut jb, &dz0, &(&*r - rj));
     let mut kept = false;
     while r.amax() >= CHORD_MARGIN * opt.tolerance && *it < opt.max_iterations {
-        let Some(step) = lu.solve(&(-&*r)) else {
+        let Some(step) = jb.clone().lu().solve(&(-&*r)) else {
             break;
         };
         let zn: Vec<f64> = z.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
@@ -434,17 +452,19 @@ fn endgame(
             break;
         };
         let cn = rn.norm_squared();
-        // a step that does not contract fast is not kept: the chord's Jacobian no longer
+        // a step that does not contract fast is not kept: the Jacobian no longer
         // describes the model here (a kink crossed), and such a step can still lower the
         // cost while it moves far (an SDSA set's elevator table, kinked at the trim's 0)
         if cn >= *cost || rn.amax() > ENDGAME_RATE * r.amax() {
             break;
         }
         *it += 1;
+        let dr = &rn - &*r;
         *z = zn;
         *r = rn;
         *cost = cn;
         kept = true;
+        broyden(&mut jb, &step, &dr);
     }
     kept
 }
@@ -780,14 +800,13 @@ mod tests {
     /// case this is for: 18 -> 11 iterations from its first guess, `fq trim`.)
     const INSIDE_SLOPE: f64 = 3e-3;
 
-    /// The end game's chord steps against fresh Jacobians every step (Newton), from the
+    /// The end game's Broyden steps against fresh Jacobians every step (Newton), from the
     /// same first guesses: the box wing's cruise (12 880 m, Mach 0.76) and its climb at
     /// 3° (9000 m, Mach 0.7). The end game goes on to [`CHORD_MARGIN`] of the tolerance
-    /// (measured 3.9e-15 at the cruise, where Newton at the default tolerance stops at
-    /// 5.3e-11, its unknowns 4.4e-10 of their range from the end game's); against Newton
-    /// held to that same 1e-13 the two trims agree to [`SAME_TRIM`] of each unknown's
-    /// range (measured 3.8e-14 at the cruise, 6.4e-14 in the climb).
-    const SAME_TRIM: f64 = 3e-13;
+    /// (measured 1.8e-16 at the cruise and 5.8e-16 in the climb, in 6 iterations each);
+    /// against Newton held to that same 1e-13 the two trims agree to [`SAME_TRIM`] of
+    /// each unknown's range (measured 4.8e-15 at the cruise, 3.7e-15 in the climb).
+    const SAME_TRIM: f64 = 2e-14;
 
     #[test]
     fn the_end_game_reaches_the_newton_trim_and_below() {
