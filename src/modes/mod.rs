@@ -414,9 +414,15 @@ pub fn split_rigid(a: &nalgebra::DMatrix<f64>, n_rigid: usize) -> crate::Result<
     let ar = &vr * lam * vr_inv;
     let mut extra: Vec<ExtraRoot> = (0..nb)
         .filter(|k| !chosen.contains(k))
-        .filter(|&k| e.values[k].1 >= 0.0)
+        // one of each conjugate pair; a root with a rounding-level imaginary part is real
+        // (a repeated real root, the SAS's five equal sensor lags, can come back as a pair
+        // −50 ± 2.4e-14i: both are kept, as the real roots they are)
+        .filter(|&k| !is_complex(k) || e.values[k].1 > 0.0)
         .map(|k| ExtraRoot {
-            eigenvalue: [e.values[k].0, e.values[k].1],
+            eigenvalue: [
+                e.values[k].0,
+                if is_complex(k) { e.values[k].1 } else { 0.0 },
+            ],
             rigid_participation: part[k],
         })
         .collect();
