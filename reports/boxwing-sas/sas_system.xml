@@ -28,7 +28,7 @@
     </lag_filter>
     <summer name="fq-sas/alpha-deviation">
       <input>aero/alpha-rad</input>
-      <bias>-0.061086446231567205</bias>
+      <bias>-0.06108644623156713</bias>
     </summer>
     <lag_filter name="fq-sas/alpha-sensed">
       <input>fq-sas/alpha-deviation</input>
@@ -38,7 +38,7 @@
   <channel name="fq-sas loops">
     <pure_gain name="fq-sas/pitch-damper">
       <input>fq-sas/q-sensed</input>
-      <gain>0.9569147283140612</gain>
+      <gain>0.9057887877854016</gain>
     </pure_gain>
     <washout_filter name="fq-sas/r-washed">
       <input>fq-sas/r-sensed</input>
@@ -46,19 +46,19 @@
     </washout_filter>
     <pure_gain name="fq-sas/yaw-damper">
       <input>fq-sas/r-washed</input>
-      <gain>0.5576900965929896</gain>
+      <gain>0.5570289115403448</gain>
     </pure_gain>
     <pure_gain name="fq-sas/roll-damper">
       <input>fq-sas/p-sensed</input>
-      <gain>-0.7301783467751305</gain>
+      <gain>-0.7302526563915673</gain>
     </pure_gain>
     <pure_gain name="fq-sas/sideslip">
       <input>fq-sas/beta-sensed</input>
-      <gain>0.016712306463199978</gain>
+      <gain>0.029008898149078987</gain>
     </pure_gain>
     <pure_gain name="fq-sas/alpha">
       <input>fq-sas/alpha-sensed</input>
-      <gain>-2.202923718865059</gain>
+      <gain>-2.2256111766754496</gain>
     </pure_gain>
     <summer name="fq-sas/elevator-sum">
       <input>fq-sas/pitch-damper</input>

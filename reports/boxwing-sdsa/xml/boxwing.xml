@@ -26,21 +26,21 @@
     <CMAlphaPrim idx="1" type="struct" size="1 1">
       <dim idx="1" type="double" size="1 1">1</dim>
       <X idx="1" type="double" size="1 6">0.3 0.4 0.5 0.6 0.7 0.8</X>
-      <Values idx="1" type="double" size="1 6">-52.399999999999984 -52.399999999999984 -52.4 -52.399999999999984 -52.39999999999999 -52.4</Values>
+      <Values idx="1" type="double" size="1 6">-52.39999999999999 -52.399999999999984 -52.4 -52.39999999999999 -52.399999999999984 -52.4</Values>
       <NX idx="1" type="double" size="1 1">6</NX>
       <ParX idx="1" type="double" size="1 1">0</ParX>
     </CMAlphaPrim>
     <CZAlphaPrim idx="1" type="struct" size="1 1">
       <dim idx="1" type="double" size="1 1">1</dim>
       <X idx="1" type="double" size="1 6">0.3 0.4 0.5 0.6 0.7 0.8</X>
-      <Values idx="1" type="double" size="1 6">-6.750000000000034 -6.750000000000034 -6.749999999999923 -6.750000000000034 -6.749999999999978 -6.749999999999923</Values>
+      <Values idx="1" type="double" size="1 6">-6.750000000000034 -6.750000000000034 -6.749999999999978 -6.750000000000034 -6.749999999999978 -6.749999999999978</Values>
       <NX idx="1" type="double" size="1 1">6</NX>
       <ParX idx="1" type="double" size="1 1">0</ParX>
     </CZAlphaPrim>
     <CXAlphaPrim idx="1" type="struct" size="1 1">
       <dim idx="1" type="double" size="1 1">1</dim>
       <X idx="1" type="double" size="1 6">0.3 0.4 0.5 0.6 0.7 0.8</X>
-      <Values idx="1" type="double" size="1 6">-3.469446951953614e-15 0 3.469446951953614e-15 -3.469446951953614e-15 0 0</Values>
+      <Values idx="1" type="double" size="1 6">0 0 -3.469446951953614e-15 0 -3.469446951953614e-15 0</Values>
       <NX idx="1" type="double" size="1 1">6</NX>
       <ParX idx="1" type="double" size="1 1">0</ParX>
     </CXAlphaPrim>
