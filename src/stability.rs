@@ -3,7 +3,7 @@
 //! Cnβ > 0 and Clβ < 0. Coefficients are aerodynamic only, moments about the CG,
 //! stability axes, controls fixed at their trim values.
 
-use crate::eom::{self, Context, JacobianMethod, idx};
+use crate::eom::{self, Context, idx};
 use crate::model::Evaluation;
 use crate::trim::TrimPoint;
 use serde::{Deserialize, Serialize};
@@ -138,14 +138,11 @@ fn checks(ctx: &Context, trim: &TrimPoint, fd_step: Option<f64>) -> StaticStabil
     } else {
         at(&mut ws, a0, b0)
     };
-    // the slopes: exact, from the trim's own Jacobian, in straight flight (the state the
-    // checks perturb is the trim's); else central differences over ±h
-    let (da, db) = trim
-        .exact
-        .as_ref()
-        .filter(|_| straight && fd_step.is_none() && ctx.jacobian == JacobianMethod::Exact)
-        .and_then(|j| j.model_at(ctx, &x0, c))
-        .map_or((None, None), |j| j.aero_wind_slopes(&x0));
+    // the slopes: exact, from the trim's own Jacobian; else central differences over ±h
+    let (da, db) = match fd_step {
+        None => trim.exact_wind_slopes(ctx),
+        Some(_) => (None, None),
+    };
     let (dcm_dcl, cl_alpha) = match da {
         Some(d) => {
             let k = coeff_slopes(ctx, &trim.evaluation, &d, 1.0);

@@ -94,14 +94,13 @@ fn check(name: &str, ex: &Linearisation, fd: &Linearisation) -> f64 {
     wa.max(wb)
 }
 
-#[test]
-fn exact_jacobian_matches_finite_differences_on_the_box_wing() {
-    let ac = Aircraft::load(&common::repo("data/boxwing.xml")).unwrap();
+/// The box wing's cruise and the take-off and landing points of tests/boxwing.rs
+/// (data/boxwing/reference.json), labelled.
+fn boxwing_points() -> Vec<(String, TrimSpec)> {
     let mut specs = vec![(
         "cruise".to_string(),
         TrimSpec::level(12_880.0, SpeedSpec::Mach(0.76)),
     )];
-    // the take-off and landing points of tests/boxwing.rs (data/boxwing/reference.json)
     let reference = common::fixture_repo("data/boxwing/reference.json");
     for p in reference["jsbsim"]["take_off_landing"].as_array().unwrap() {
         let mut spec = TrimSpec::level(
@@ -112,6 +111,37 @@ fn exact_jacobian_matches_finite_differences_on_the_box_wing() {
         spec.controls.gear = p["gear"].as_f64().unwrap();
         specs.push((p["name"].as_str().unwrap().to_string(), spec));
     }
+    specs
+}
+
+/// Every point of the JSBSim linearisation fixtures, trimmed as tests/jsbsim_linear.rs
+/// does (JSBSim's gravity, sideslip held at 0), that converges: `f(label, aircraft,
+/// trim, whether it is the f16's [`SWITCH_POINT`])`.
+fn for_each_fixture_trim(
+    root: &std::path::Path,
+    mut f: impl FnMut(&str, &Aircraft, &TrimPoint, bool),
+) {
+    for (name, fx, ac) in common::jsbsim_fixture_models(root, "linear") {
+        let Ok(ac) = ac else { continue };
+        for p in fx["points"].as_array().unwrap() {
+            let mut spec = common::fixture_spec(&p["condition"]);
+            spec.lateral = fq::trim::Lateral::Sideslip(0.0);
+            let ctx = common::jsbsim_context(&ac);
+            let t = trim(&ctx, spec).unwrap();
+            if !t.converged() {
+                continue;
+            }
+            let on_switch = name == SWITCH_POINT.0
+                && p["condition"]["speed"]["mach"].as_f64() == Some(SWITCH_POINT.1);
+            f(&format!("{name} at {}", p["condition"]), &ac, &t, on_switch);
+        }
+    }
+}
+
+#[test]
+fn exact_jacobian_matches_finite_differences_on_the_box_wing() {
+    let ac = Aircraft::load(&common::repo("data/boxwing.xml")).unwrap();
+    let specs = boxwing_points();
     for (label, spec) in specs {
         let ctx = Context::new(&ac).unwrap();
         let t = trim(&ctx, spec).unwrap();
@@ -131,26 +161,14 @@ fn exact_jacobian_matches_finite_differences_on_the_jsbsim_aircraft() {
         return;
     };
     let mut points = 0;
-    for (name, fx, ac) in common::jsbsim_fixture_models(&root, "linear") {
-        let Ok(ac) = ac else { continue };
-        for p in fx["points"].as_array().unwrap() {
-            if name == SWITCH_POINT.0
-                && p["condition"]["speed"]["mach"].as_f64() == Some(SWITCH_POINT.1)
-            {
-                continue;
-            }
-            let mut spec = common::fixture_spec(&p["condition"]);
-            spec.lateral = fq::trim::Lateral::Sideslip(0.0);
-            let ctx = common::jsbsim_context(&ac);
-            let t = trim(&ctx, spec).unwrap();
-            if !t.converged() {
-                continue;
-            }
-            let (ex, fd) = both(common::jsbsim_context(&ac), &t);
-            check(&format!("{name} at {}", p["condition"]), &ex, &fd);
-            points += 1;
+    for_each_fixture_trim(&root, |name, ac, t, on_switch| {
+        if on_switch {
+            return;
         }
-    }
+        let (ex, fd) = both(common::jsbsim_context(ac), t);
+        check(name, &ex, &fd);
+        points += 1;
+    });
     assert!(points > 0);
     println!("{points} points compared");
 }
@@ -271,11 +289,11 @@ fn exact_jacobian_is_continuous_across_the_f16_switch() {
 /// slopes at steps [`STATIC_STEP`] and half of it, Richardson-extrapolated (the h²
 /// truncation term removed), for the slopes the Jacobian gives exactly (a direction
 /// along which a key that kinks at the point moves is differenced in both: in symmetric
-/// flight most models' Cnβ, Clβ). Measured worst: 1.9e-12 relative to the slope over 57
+/// flight most models' Cnβ, Clβ). Measured worst: 2.0e-12 relative to the slope over 57
 /// exact slopes at the box wing's six points and the JSBSim fixtures' points, against up
 /// to 3.5e-9 for the difference at [`STATIC_STEP`] alone (the truncation the exact slopes
 /// remove); [`STATIC_AGREEMENT`] is five times that. n/α against the `--jacobian fd`
-/// central difference at 1e-5 rad (no extrapolation): measured worst 8.0e-12;
+/// central difference at 1e-5 rad (no extrapolation): measured worst 5.2e-12;
 /// [`N_ALPHA_AGREEMENT`] five times that.
 /// Not at the f16's [`SWITCH_POINT`]: there the difference is wrong, −12.1 g/rad against
 /// the exact +18.26. Its trim sits at Mach 0.90000000000000002, and the stencil's point at
@@ -285,7 +303,7 @@ fn exact_jacobian_is_continuous_across_the_f16_switch() {
 /// the wrong one there).
 const STATIC_STEP: f64 = 1e-4;
 const STATIC_AGREEMENT: f64 = 1e-11;
-const N_ALPHA_AGREEMENT: f64 = 4e-11;
+const N_ALPHA_AGREEMENT: f64 = 2.5e-11;
 
 /// Returns the worst relative disagreement of (the statics, n/α), and how many slopes
 /// were exact.
@@ -297,11 +315,7 @@ fn static_slopes_agree(
 ) -> (f64, f64, usize) {
     use fq::stability::{static_stability, static_stability_fd};
     let ctx = &ctx;
-    let exact = t
-        .exact
-        .as_ref()
-        .and_then(|j| j.model_at(ctx, &t.state, &t.controls))
-        .map_or((None, None), |j| j.aero_wind_slopes(&t.state));
+    let exact = t.exact_wind_slopes(ctx);
     let ex = static_stability(ctx, t);
     let d1 = static_stability_fd(ctx, t, STATIC_STEP);
     let d2 = static_stability_fd(ctx, t, STATIC_STEP / 2.0);
@@ -351,55 +365,36 @@ fn static_slopes_agree(
 #[test]
 fn exact_static_slopes_match_extrapolated_differences() {
     let ac = Aircraft::load(&common::repo("data/boxwing.xml")).unwrap();
-    let reference = common::fixture_repo("data/boxwing/reference.json");
-    let mut specs = vec![TrimSpec::level(12_880.0, SpeedSpec::Mach(0.76))];
-    for p in reference["jsbsim"]["take_off_landing"].as_array().unwrap() {
-        let mut spec = TrimSpec::level(
-            p["h_m"].as_f64().unwrap(),
-            SpeedSpec::Tas(p["vt_ms"].as_f64().unwrap()),
-        );
-        spec.controls.flaps = p["flaps_deg"].as_f64().unwrap() / 40.0;
-        spec.controls.gear = p["gear"].as_f64().unwrap();
-        specs.push(spec);
-    }
     let (mut worst, mut worst_n, mut exact) = (0.0f64, 0.0f64, 0);
     let mut tally = |(w, n, k): (f64, f64, usize)| {
         worst = worst.max(w);
         worst_n = worst_n.max(n);
         exact += k;
     };
-    for (i, spec) in specs.into_iter().enumerate() {
+    for (label, spec) in boxwing_points() {
         let ctx = Context::new(&ac).unwrap();
         let t = trim(&ctx, spec).unwrap();
-        assert!(t.converged());
+        assert!(t.converged(), "{label}: {}", t.diagnostics());
         tally(static_slopes_agree(
-            &format!("boxwing point {i}"),
+            &format!("boxwing {label}"),
             ctx,
             &t,
             false,
         ));
     }
-    if let Some(root) = common::jsbsim_root() {
-        for (name, fx, ac) in common::jsbsim_fixture_models(&root, "linear") {
-            let Ok(ac) = ac else { continue };
-            for p in fx["points"].as_array().unwrap() {
-                let mut spec = common::fixture_spec(&p["condition"]);
-                spec.lateral = fq::trim::Lateral::Sideslip(0.0);
-                let ctx = common::jsbsim_context(&ac);
-                let t = trim(&ctx, spec).unwrap();
-                if !t.converged() {
-                    continue;
-                }
-                let on_switch = name == SWITCH_POINT.0
-                    && p["condition"]["speed"]["mach"].as_f64() == Some(SWITCH_POINT.1);
-                tally(static_slopes_agree(
-                    &format!("{name} at {}", p["condition"]),
-                    common::jsbsim_context(&ac),
-                    &t,
-                    on_switch,
-                ));
-            }
-        }
+    let root = common::jsbsim_root();
+    if root.is_none() {
+        println!("JSBSim fixtures not compared: no jsbsim venv (the box wing's points only)");
+    }
+    if let Some(root) = root {
+        for_each_fixture_trim(&root, |name, ac, t, on_switch| {
+            tally(static_slopes_agree(
+                name,
+                common::jsbsim_context(ac),
+                t,
+                on_switch,
+            ));
+        });
     }
     println!("{exact} exact slopes; worst {worst:.2e}, n/alpha worst {worst_n:.2e}");
     assert!(exact > 0);

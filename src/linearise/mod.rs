@@ -1096,16 +1096,8 @@ fn exact_columns(
 fn n_alpha(ctx: &Context, ws: &mut Workspace, trim: &TrimPoint, g: f64) -> f64 {
     let x0 = trim.state;
     let (a0, b0) = (trim.evaluation.alpha, trim.evaluation.beta);
-    // exact, from the trim's own Jacobian, in straight flight (the lift below is taken at
-    // the trim's state then): L = Fx·sin α − Fz·cos α
-    let straight = [idx::P, idx::Q, idx::R].iter().all(|&i| x0[i] == 0.0);
-    if let Some(da) = trim
-        .exact
-        .as_ref()
-        .filter(|_| straight && ctx.jacobian == JacobianMethod::Exact)
-        .and_then(|j| j.model_at(ctx, &x0, &trim.controls))
-        .and_then(|j| j.aero_wind_slopes(&x0).0)
-    {
+    // exact, from the trim's own Jacobian: L = Fx·sin α − Fz·cos α
+    if let Some(da) = trim.exact_wind_slopes(ctx).0 {
         let (sa, ca) = a0.sin_cos();
         let f = trim.evaluation.aero_force;
         let dl = da[0] * sa - da[2] * ca + f[0] * ca + f[2] * sa;

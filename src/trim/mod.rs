@@ -377,6 +377,20 @@ impl TrimPoint {
             tan_gamma_plus_d_over_l: self.gamma.tan() + drag / lift,
         })
     }
+    /// The aerodynamic force and moment's derivatives with respect to α and β at the trim
+    /// ([`eom::Jacobian::aero_wind_slopes`]) from the trim's own exact Jacobian, in
+    /// straight flight (no body rates: the state the static checks and n/α perturb is the
+    /// trim's) with [`eom::JacobianMethod::Exact`]; each `None` where they must be
+    /// differenced instead (a turn, `--jacobian fd`, a kink along the direction).
+    pub fn exact_wind_slopes(&self, ctx: &Context) -> (Option<[f64; 6]>, Option<[f64; 6]>) {
+        let x = &self.state;
+        let straight = [idx::P, idx::Q, idx::R].iter().all(|&i| x[i] == 0.0);
+        self.exact
+            .as_ref()
+            .filter(|_| straight && ctx.jacobian == eom::JacobianMethod::Exact)
+            .and_then(|j| j.model_at(ctx, x, &self.controls))
+            .map_or((None, None), |j| j.aero_wind_slopes(x))
+    }
     /// Whether the trim converged.
     pub fn converged(&self) -> bool {
         matches!(self.status, TrimStatus::Converged)
