@@ -41,9 +41,24 @@ pub enum Table {
     Scattered(Box<super::scattered::Scattered>),
 }
 
-/// Tables with at most this many breakpoints on an axis are searched linearly; longer
-/// ones by bisection.
-const SHORT_TABLE: usize = 8;
+/// The first breakpoint at or above `k`, for `x[0] < k < x[n-1]` (so 1 ≤ i ≤ n − 1):
+/// `x.partition_point(|&b| b < k)`, found by walking from where `k` would lie were the
+/// breakpoints evenly spaced (most tables' axes are: one step, where a bisection of a
+/// 20-breakpoint axis takes five dependent comparisons).
+#[inline]
+fn first_at_or_above(x: &[f64], k: f64) -> usize {
+    let n = x.len();
+    let guess = (k - x[0]) / (x[n - 1] - x[0]) * (n - 1) as f64;
+    // (a cast saturates: a NaN guess is 0)
+    let mut i = (guess as usize).clamp(1, n - 1);
+    while i < n - 1 && x[i] < k {
+        i += 1;
+    }
+    while i > 1 && x[i - 1] >= k {
+        i -= 1;
+    }
+    i
+}
 
 /// A key within [`BREAKPOINT_SNAP`] of the neighbouring cell widths of a breakpoint, as
 /// the breakpoint itself (for the gradient only: a condition given on a breakpoint, such
@@ -77,18 +92,7 @@ fn segment(x: &[f64], k: f64) -> (usize, f64) {
     if k >= x[n - 1] {
         return (n - 2, 1.0);
     }
-    // the first breakpoint at or above k (x[0] < k < x[n-1], so 1 <= i <= n-2):
-    // a linear search from the bottom for short tables, a binary search (the same
-    // index, as the breakpoints increase) for longer ones
-    let i = if n <= SHORT_TABLE {
-        let mut i = 1;
-        while i < n - 1 && x[i] < k {
-            i += 1;
-        }
-        i
-    } else {
-        x.partition_point(|&b| b < k)
-    };
+    let i = first_at_or_above(x, k);
     let x0 = x[i - 1];
     let span = x[i] - x0;
     let f = if span > 0.0 {
@@ -595,6 +599,34 @@ mod tests {
 
     fn t(xml: &str) -> Table {
         Table::parse(&parse_str(xml, Path::new("t.xml")).unwrap()).unwrap()
+    }
+
+    // The breakpoint search walks from an evenly spaced guess: the index must be the
+    // bisection's on any increasing axis (uneven, with repeated breakpoints, keys on and
+    // between breakpoints, near the ends).
+    proptest::proptest! {
+        #[test]
+        fn the_breakpoint_search_finds_the_bisections_index(
+            steps in proptest::collection::vec(
+                proptest::prop_oneof![proptest::strategy::Just(0.0), 1e-6..10.0f64], 1..40),
+            x0 in -50.0..50.0f64,
+            at in 0.0..1.0f64,
+            on in proptest::bool::ANY,
+        ) {
+            let mut x = vec![x0];
+            for d in &steps {
+                x.push(x[x.len() - 1] + d);
+            }
+            let n = x.len();
+            proptest::prop_assume!(x[n - 1] > x[0]);
+            let k = if on {
+                x[((at * n as f64) as usize).min(n - 1)]
+            } else {
+                x[0] + at * (x[n - 1] - x[0])
+            };
+            proptest::prop_assume!(k > x[0] && k < x[n - 1]);
+            proptest::prop_assert_eq!(first_at_or_above(&x, k), x.partition_point(|&b| b < k));
+        }
     }
 
     #[test]
