@@ -14,6 +14,12 @@ pub struct Eigen {
 }
 
 /// Eigen-decompose `a`.
+///
+/// A matrix whose states fall into groups that do not reach one another (no non-zero
+/// element couples two groups, either way: an aircraft's longitudinal and lateral states
+/// in symmetric flight) is decomposed group by group, each eigenvector zero outside its
+/// group: exactly the eigenpairs of the whole, at a fraction of the cost (faer's 8 × 8
+/// decomposition takes about 19 µs, two 4 × 4 ones about 8 µs).
 pub fn eigen(a: &DMatrix<f64>) -> crate::Result<Eigen> {
     let n = a.nrows();
     if n == 0 {
@@ -27,6 +33,67 @@ pub fn eigen(a: &DMatrix<f64>) -> crate::Result<Eigen> {
             crate::error::NumericalKind::NonFinite,
             "the matrix has non-finite elements",
         ));
+    }
+    let groups = decoupled_groups(a);
+    if groups.len() == 1 {
+        return dense(a);
+    }
+    let mut values = Vec::with_capacity(n);
+    let mut vectors = Vec::with_capacity(n);
+    for g in &groups {
+        let sub = DMatrix::from_fn(g.len(), g.len(), |i, j| a[(g[i], g[j])]);
+        let e = dense(&sub)?;
+        for (l, v) in e.values.into_iter().zip(e.vectors) {
+            let mut full = vec![(0.0, 0.0); n];
+            for (&i, c) in g.iter().zip(v) {
+                full[i] = c;
+            }
+            values.push(l);
+            vectors.push(full);
+        }
+    }
+    Ok(Eigen { values, vectors })
+}
+
+/// The groups of states (each in increasing order, the groups by their first state)
+/// that no non-zero element of `a` couples: the connected components of the graph with
+/// an edge i–j wherever a(i, j) or a(j, i) is not zero.
+fn decoupled_groups(a: &DMatrix<f64>) -> Vec<Vec<usize>> {
+    let n = a.nrows();
+    let mut group = vec![usize::MAX; n];
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for s in 0..n {
+        if group[s] != usize::MAX {
+            continue;
+        }
+        let id = groups.len();
+        group[s] = id;
+        let mut members = vec![s];
+        let mut next = 0;
+        while next < members.len() {
+            let i = members[next];
+            next += 1;
+            for j in 0..n {
+                if group[j] == usize::MAX && (a[(i, j)] != 0.0 || a[(j, i)] != 0.0) {
+                    group[j] = id;
+                    members.push(j);
+                }
+            }
+        }
+        members.sort_unstable();
+        groups.push(members);
+    }
+    groups
+}
+
+/// [`eigen`] of a matrix taken whole (finite, at least 1 × 1).
+fn dense(a: &DMatrix<f64>) -> crate::Result<Eigen> {
+    let n = a.nrows();
+    if n == 1 {
+        return Ok(Eigen {
+            values: vec![(a[(0, 0)], 0.0)],
+            vectors: vec![vec![(1.0, 0.0)]],
+        });
     }
     let m = faer::Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
     let evd = m.eigen().map_err(|e| {
