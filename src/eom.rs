@@ -494,21 +494,36 @@ pub struct Direction {
 /// The most directions one [`one_sided_derivatives`] call takes (a lane each).
 pub const MAX_DIRECTIONS: usize = crate::dual::LANES;
 
+/// What [`one_sided_derivatives`] gives, one entry per direction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OneSidedDerivatives {
+    /// f′(x; d) of ẋ.
+    pub xdot: Vec<StateVec>,
+    /// The same derivatives of the aerodynamic body force (0-2, N) and moment about the
+    /// CG (3-5, N·m): [`crate::model::Evaluation::aero_force`] and
+    /// [`crate::model::Evaluation::aero_moment`].
+    pub aero: Vec<[f64; 6]>,
+    /// The directions (bit i for direction i) that met a jump exactly at the point:
+    /// they have no such derivative.
+    pub jumps: u32,
+}
+
 /// The one-sided directional derivatives f′(x; d) of ẋ = f(x, u; α̇, β̇) at `x`, `u` (no
 /// gust, α̇ = β̇ = 0) along each of `dirs` (changes of the state, α̇, β̇ and controls; at
 /// most [`MAX_DIRECTIONS`]), exact through kinks: one dual-number evaluation with a lane
 /// per direction, each lane taking at every kink the branch its direction moves into ([`crate::dual::OneSided`]). For a direction
 /// d and its opposite −d, (f′(x; d) − f′(x; −d))/2 is the limit of central differences
-/// along d. Also the directions (bit i for `dirs[i]`) that met a jump exactly at the
-/// point, which have no such derivative ([`crate::dual::take_jumps`]). `None` if the
-/// model gives no exact derivatives or `dirs` is too long.
+/// along d. Also those of the aerodynamic force and moment, and the directions that met
+/// a jump exactly at the point, which have no such derivative
+/// ([`crate::dual::take_jumps`]). `None` if the model gives no exact derivatives or
+/// `dirs` is too long.
 pub fn one_sided_derivatives(
     ctx: &Context,
     ws: &mut Workspace,
     x: &StateVec,
     u: &Controls,
     dirs: &[Direction],
-) -> Option<(Vec<StateVec>, u32)> {
+) -> Option<OneSidedDerivatives> {
     if dirs.len() > MAX_DIRECTIONS {
         return None;
     }
@@ -544,10 +559,20 @@ pub fn one_sided_derivatives(
     crate::dual::restore_kinks(kinks_before);
     let ev = ev?;
     let xd = rigid_body_s(&ctx.body, ctx.gravity, &xs, ev.force(), ev.moment());
-    let out = (0..dirs.len())
+    let xdot = (0..dirs.len())
         .map(|l| std::array::from_fn(|i| xd[i].d[l]))
         .collect();
-    Some((out, jumps))
+    let fm = |i: usize| {
+        if i < 3 {
+            ev.aero_force[i]
+        } else {
+            ev.aero_moment[i - 3]
+        }
+    };
+    let aero = (0..dirs.len())
+        .map(|l| std::array::from_fn(|i| fm(i).d[l]))
+        .collect();
+    Some(OneSidedDerivatives { xdot, aero, jumps })
 }
 
 /// The exact Jacobian of ẋ at state `x` and controls `u` (no gust, α̇ = β̇ = 0): one

@@ -161,7 +161,7 @@ pub fn analyse_trim(
 ) -> crate::Result<PointResult> {
     let trim = trim.require_converged()?;
     let g = grade_trim(ctx, &trim, criteria_set, req)?;
-    let statics = stability::static_stability(ctx, &trim);
+    let statics = stability::static_stability(ctx, &trim, Some(&g.linearisation));
     let Graded {
         linearisation: lin,
         modes,

@@ -95,23 +95,43 @@ fn coeff_slopes(ctx: &Context, ev: &Evaluation, dfm: &[f64; 6], d_alpha: f64) ->
     }
 }
 
-/// Evaluate the static checks at a converged trim. The slopes (dCm/dCL, the secant's first
-/// dCL/dα, Cnβ, Clβ) are exact in straight flight, from the trim's own Jacobian
-/// ([`eom::Jacobian::aero_wind_slopes`]: no evaluation of the model); in a turn, through a
-/// kink on a velocity lane the slope's direction moves (Cnβ and Clβ in symmetric flight
-/// on most models, whose |β| kinks at 0) or with `--jacobian fd` they are central
-/// differences over ±1e-4 rad. Cm at CL = 0 is found by a secant on α, evaluating the model.
-pub fn static_stability(ctx: &Context, trim: &TrimPoint) -> StaticStability {
-    checks(ctx, trim, None)
+/// Evaluate the static checks at a converged trim, linearised as `lin` (when it was).
+/// The slopes (dCm/dCL, the secant's first dCL/dα, Cnβ, Clβ) are exact in straight
+/// flight, from the trim's own Jacobian ([`eom::Jacobian::aero_wind_slopes`]: no
+/// evaluation of the model). Where a kink at the trim lies on the sideslip's direction
+/// (most models' |β| in symmetric flight), Cnβ and Clβ are the limit of central
+/// differences, from the one-sided derivatives the linearisation took
+/// ([`crate::linearise::Linearisation::sideslip_aero_slopes`]). In a turn, without those,
+/// or with `--jacobian fd`, they are central differences over ±1e-4 rad. Cm at CL = 0 is
+/// found by a secant on α, evaluating the model.
+pub fn static_stability(
+    ctx: &Context,
+    trim: &TrimPoint,
+    lin: Option<&crate::linearise::Linearisation>,
+) -> StaticStability {
+    checks(ctx, trim, None, lin.and_then(|l| l.sideslip_aero_slopes))
 }
 
 /// [`static_stability`] with every slope by central differences over ±`h` rad, whatever
 /// the trim's Jacobian (the exact slopes' cross-check, tests/jacobian.rs).
 pub fn static_stability_fd(ctx: &Context, trim: &TrimPoint, h: f64) -> StaticStability {
-    checks(ctx, trim, Some(h))
+    checks(ctx, trim, Some(h), None)
 }
 
-fn checks(ctx: &Context, trim: &TrimPoint, fd_step: Option<f64>) -> StaticStability {
+/// The secant for Cm at CL = 0 stops when the product of its last two lifts is below
+/// this and takes Cm on the line through them at CL = 0, within ½·|Cm''|·this (Cm'' =
+/// d²Cm/dCL², of order 1 and less: 5e-12 for |Cm''| = 1), instead of evaluating on to
+/// |CL| < 1e-10, where Cm itself is within |dCm/dCL|·1e-10. The f16 at 20 000 ft,
+/// Mach 0.7: lifts −9e-3, 3.5e-4, −5.6e-9 (the product 2e-12), stopping one evaluation
+/// (a fixed point of four passes) earlier.
+const CM_ZERO_PRODUCT: f64 = 1e-11;
+
+fn checks(
+    ctx: &Context,
+    trim: &TrimPoint,
+    fd_step: Option<f64>,
+    sideslip: Option<[f64; 6]>,
+) -> StaticStability {
     let mut ws = ctx.model.workspace();
     let x0 = trim.state;
     let c = &trim.controls;
@@ -140,7 +160,10 @@ fn checks(ctx: &Context, trim: &TrimPoint, fd_step: Option<f64>) -> StaticStabil
     };
     // the slopes: exact, from the trim's own Jacobian; else central differences over ±h
     let (da, db) = match fd_step {
-        None => trim.exact_wind_slopes(ctx),
+        None => {
+            let (da, db) = trim.exact_wind_slopes(ctx);
+            (da, db.or(sideslip))
+        }
         Some(_) => (None, None),
     };
     let (dcm_dcl, cl_alpha) = match da {
@@ -201,6 +224,12 @@ fn checks(ctx: &Context, trim: &TrimPoint, fd_step: Option<f64>) -> StaticStabil
         al = next.clamp(-0.6, 0.6);
         cm_zero = kn.cm;
         if kn.cl.abs() < 1e-10 {
+            break;
+        }
+        // close enough to extrapolate: Cm at CL = 0 on the line through the last two
+        // points, off by ½·Cm''·CL₁·CL₂ (Cm'' = d²Cm/dCL²)
+        if (kn.cl * k.cl).abs() < CM_ZERO_PRODUCT && (kn.cl - k.cl).abs() > 0.0 {
+            cm_zero = kn.cm - kn.cl * (kn.cm - k.cm) / (kn.cl - k.cl);
             break;
         }
     }

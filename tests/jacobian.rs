@@ -287,15 +287,18 @@ fn exact_jacobian_is_continuous_across_the_f16_switch() {
 /// The static checks' slopes from the trim's exact Jacobian (`stability::static_stability`:
 /// dCm/dCL, Cnβ, Clβ; and the linearisation's n/α) against central differences: the
 /// slopes at steps [`STATIC_STEP`] and half of it, Richardson-extrapolated (the h²
-/// truncation term removed), for the slopes the Jacobian gives exactly (a direction
-/// along which a key that kinks at the point moves is differenced in both: in symmetric
-/// flight most models' Cnβ, Clβ). Measured worst: 2.0e-12 relative to the slope over 57
-/// exact slopes at the box wing's six points and the JSBSim fixtures' points, against up
-/// to 3.5e-9 for the difference at [`STATIC_STEP`] alone (the truncation the exact slopes
-/// remove); [`STATIC_AGREEMENT`] is five times that. n/α against the `--jacobian fd`
-/// central difference at 1e-5 rad (no extrapolation): measured worst 5.2e-12;
-/// [`N_ALPHA_AGREEMENT`] five times that.
-/// Not at the f16's [`SWITCH_POINT`]: there the difference is wrong, −12.1 g/rad against
+/// truncation term removed), for the slopes the Jacobian gives exactly. Cnβ and Clβ
+/// where a key that kinks at the point moves along β (symmetric flight on most models)
+/// come from the linearisation's one-sided derivatives (`sideslip_aero_slopes`): against
+/// the differences at h, h/2 and h/4 with the h and h² terms removed (through the kink
+/// the 737's, for one, carry an h term). Measured worst: 2.0e-12 relative to the slope
+/// over 57 exact slopes and 3.1e-12 over 58 one-sided ones, at the box wing's six points
+/// and the JSBSim fixtures' points, against up to 3.5e-9 (exact) and 4.1e-5 (one-sided:
+/// the J3Cub's Clβ) for the difference at [`STATIC_STEP`] alone, what the static checks
+/// reported before; [`STATIC_AGREEMENT`] is three times the worst. n/α against the
+/// `--jacobian fd` central difference at 1e-5 rad (no extrapolation): measured worst
+/// 5.2e-12; [`N_ALPHA_AGREEMENT`] five times that.
+/// Neither n/α nor the one-sided slopes at the f16's [`SWITCH_POINT`]: there the difference is wrong, −12.1 g/rad against
 /// the exact +18.26. Its trim sits at Mach 0.90000000000000002, and the stencil's point at
 /// α + 1e-5 at the same airspeed rounds to Mach 0.90000000000000013, past the FCS's
 /// `mach gt 0.9` flap switch, so the lift jumps between the stencil's two points (the
@@ -306,7 +309,7 @@ const STATIC_AGREEMENT: f64 = 1e-11;
 const N_ALPHA_AGREEMENT: f64 = 2.5e-11;
 
 /// Returns the worst relative disagreement of (the statics, n/α), and how many slopes
-/// were exact.
+/// were compared (exact or one-sided).
 fn static_slopes_agree(
     name: &str,
     ctx: Context,
@@ -316,9 +319,13 @@ fn static_slopes_agree(
     use fq::stability::{static_stability, static_stability_fd};
     let ctx = &ctx;
     let exact = t.exact_wind_slopes(ctx);
-    let ex = static_stability(ctx, t);
+    let (lx, lf) = both(ctx.clone(), t);
+    let ex = static_stability(ctx, t, Some(&lx));
+    // Cnβ and Clβ through a kink at β = 0: the linearisation's one-sided derivatives
+    let sided = exact.1.is_none() && lx.sideslip_aero_slopes.is_some();
     let d1 = static_stability_fd(ctx, t, STATIC_STEP);
     let d2 = static_stability_fd(ctx, t, STATIC_STEP / 2.0);
+    let d4 = static_stability_fd(ctx, t, STATIC_STEP / 4.0);
     let value = |s: &fq::stability::StaticStability, id: &str| {
         s.checks.iter().find(|c| c.id == id).unwrap().value
     };
@@ -326,8 +333,8 @@ fn static_slopes_agree(
     let mut compared = 0;
     for (id, on) in [
         ("dcm_dcl", exact.0.is_some()),
-        ("cn_beta", exact.1.is_some()),
-        ("cl_beta", exact.1.is_some()),
+        ("cn_beta", exact.1.is_some() || sided),
+        ("cl_beta", exact.1.is_some() || sided),
     ] {
         let (e, a, b) = (value(&ex, id), value(&d1, id), value(&d2, id));
         if !on {
@@ -335,10 +342,26 @@ fn static_slopes_agree(
             assert_eq!(e.to_bits(), a.to_bits(), "{name} {id}");
             continue;
         }
-        let r = (4.0 * b - a) / 3.0;
+        let one_sided = id != "dcm_dcl" && sided;
+        // through the kink central differences may carry an h term besides h² (an odd
+        // function such as β·|β|: the 737's side force from its drag table's |β|, turned
+        // from wind to body axes): both removed from the steps h, h/2 and h/4; a smooth
+        // slope has the h² term alone
+        let r = if one_sided {
+            (8.0 * value(&d4, id) - 6.0 * b + a) / 3.0
+        } else {
+            (4.0 * b - a) / 3.0
+        };
         let rel = (e - r).abs() / r.abs();
+        let how = if one_sided { "one-sided" } else { "exact" };
+        if one_sided && on_switch {
+            // the stencil's points at β ± h round to Mach 0.90000000000000013 (their
+            // velocity components recomposed), past the flap switch, as n/α's do
+            println!("{name} {id}: one-sided {e}, differenced {a} (the switch point)");
+            continue;
+        }
         println!(
-            "{name} {id}: exact {e:.12e}, extrapolated {r:.12e} ({rel:.1e}); at h alone {:.1e}",
+            "{name} {id}: {how} {e:.12e}, extrapolated {r:.12e} ({rel:.1e}); at h alone {:.1e}",
             (a - r).abs() / r.abs()
         );
         assert!(
@@ -348,7 +371,6 @@ fn static_slopes_agree(
         worst = worst.max(rel);
         compared += 1;
     }
-    let (lx, lf) = both(ctx.clone(), t);
     let (nx, nf) = (lx.n_alpha_g_per_rad, lf.n_alpha_g_per_rad);
     if on_switch {
         println!("{name} n/alpha: exact {nx}, differenced {nf} (the switch point)");
@@ -396,6 +418,6 @@ fn exact_static_slopes_match_extrapolated_differences() {
             ));
         });
     }
-    println!("{exact} exact slopes; worst {worst:.2e}, n/alpha worst {worst_n:.2e}");
+    println!("{exact} slopes compared; worst {worst:.2e}, n/alpha worst {worst_n:.2e}");
     assert!(exact > 0);
 }

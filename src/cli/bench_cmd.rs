@@ -129,7 +129,11 @@ pub fn run(a: &BenchArgs) -> crate::Result<i32> {
         ));
     });
     let (statics, _) = time_it(r, m, || {
-        black_box(crate::stability::static_stability(&ctx, black_box(&t)));
+        black_box(crate::stability::static_stability(
+            &ctx,
+            black_box(&t),
+            Some(&lin),
+        ));
     });
     // the whole point as `fq assess` computes it: trim -> linearise -> modes -> criteria
     // (and the static checks)

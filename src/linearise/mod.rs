@@ -237,6 +237,16 @@ pub struct Linearisation {
     /// Model evaluations the matrices are built from (a dual-number evaluation counts
     /// one; the trim's last one counts when the linearisation reuses it).
     pub evaluations: usize,
+    /// The derivatives of the aerodynamic body force (0-2, N/rad) and moment about the CG
+    /// (3-5, N·m/rad) with respect to the sideslip at constant airspeed, in straight
+    /// flight at zero sideslip (to [`SYMMETRIC_V`]) where the v lane met a kink (most
+    /// models' |β|, or a sideslip table's breakpoint at 0):
+    /// the half difference of the one-sided derivatives along ±v that the v column is
+    /// taken from, the limit of central differences. The static checks' Cnβ and Clβ
+    /// ([`crate::stability::static_stability`]); `None` elsewhere (the trim's exact
+    /// Jacobian gives them, or they are differenced).
+    #[serde(skip)]
+    pub sideslip_aero_slopes: Option<[f64; 6]>,
 }
 
 /// Linearisation settings.
@@ -281,6 +291,9 @@ struct Eval<'a> {
     count: usize,
     /// The FCS states' rates of the last [`Eval::f_aug`].
     rates: Vec<f64>,
+    /// ∂(aerodynamic force, moment)/∂v at the trim from one-sided derivatives, where the
+    /// v column met a kink there ([`one_sided_columns`]).
+    v_aero: Option<[f64; 6]>,
 }
 
 impl Eval<'_> {
@@ -337,6 +350,11 @@ type Columns = (
     Vec<Signal>,
 );
 
+/// The largest |v|/V at which a trim counts as at zero sideslip for
+/// [`Linearisation::sideslip_aero_slopes`]: the sideslip's direction is then the v lane's
+/// to this relative size, below the slopes' rounding.
+const SYMMETRIC_V: f64 = 1e-14;
+
 /// Linearise about a converged trim point.
 pub fn linearise(ctx: &Context, trim: &TrimPoint, opt: &Options) -> crate::Result<Linearisation> {
     if !trim.converged() {
@@ -354,6 +372,7 @@ pub fn linearise(ctx: &Context, trim: &TrimPoint, opt: &Options) -> crate::Resul
         c: c0.clone(),
         count: 0,
         rates: Vec::new(),
+        v_aero: None,
     };
     let s = opt.step_scale;
     // Steps: velocities 1e-5·V, rates 1e-5·(2V/b or 2V/c) rad/s, angles 1e-5 rad, altitude 0.1 m.
@@ -458,6 +477,14 @@ pub fn linearise(ctx: &Context, trim: &TrimPoint, opt: &Options) -> crate::Resul
         b_error,
     };
     let n_alpha = n_alpha(ctx, &mut ev.ws, trim, g);
+    // at v = 0, ∂(u, v, w)/∂β = (0, V, 0) at constant airspeed and α; a symmetric trim
+    // ends with v at rounding level (the f16's 1e-17 m/s), where the direction's u and w
+    // components, v/V of its v component, are below the slopes' own rounding
+    let straight = [idx::P, idx::Q, idx::R].iter().all(|&i| x0[i] == 0.0);
+    let sideslip_aero_slopes = ev
+        .v_aero
+        .filter(|_| straight && x0[idx::V].abs() <= SYMMETRIC_V * vt)
+        .map(|d| d.map(|v| v * vt));
     let (lon_b, lon_s) = longitudinal_forms(&full, &x0, vt);
     let (lat_b, lat_s) = lateral_forms(&full, &x0, vt);
     Ok(Linearisation {
@@ -470,6 +497,7 @@ pub fn linearise(ctx: &Context, trim: &TrimPoint, opt: &Options) -> crate::Resul
         max_relative_error: max_rel,
         n_alpha_g_per_rad: n_alpha,
         evaluations: ev.count,
+        sideslip_aero_slopes,
     })
 }
 
@@ -935,7 +963,8 @@ fn kinked_columns(mask: u32) -> Vec<(usize, usize, usize)> {
 /// The columns of `cols` ([`kinked_columns`]) that one-sided derivatives give: a state's
 /// (kind 0), a control's (1) and α̇'s, β̇'s (2, 3), each the half difference of the
 /// derivatives along +e and −e ([`eom::one_sided_derivatives`]), the limit the Richardson stencil converges to
-/// through any composition of kinks, without its truncation error. `None` for a gust's
+/// through any composition of kinks, without its truncation error (for the v column,
+/// also the aerodynamic force's and moment's, kept in [`Eval::v_aero`]). `None` for a gust's
 /// column (it follows from its velocity's), one through a jump, or when the model gives
 /// no exact derivatives: those are differenced. One dual-number evaluation per eight
 /// columns.
@@ -971,18 +1000,21 @@ fn one_sided_columns(
             }
         }
         ev.count += 1;
-        let Some((der, jumps)) = eom::one_sided_derivatives(ev.ctx, &mut ev.ws, x0, c0, &dirs)
-        else {
+        let Some(der) = eom::one_sided_derivatives(ev.ctx, &mut ev.ws, x0, c0, &dirs) else {
             return out;
         };
         for (m, &i) in chunk.iter().enumerate() {
-            if jumps & (0b11 << (2 * m)) != 0 {
+            if der.jumps & (0b11 << (2 * m)) != 0 {
                 continue;
             }
-            let (up, down) = (&der[2 * m], &der[2 * m + 1]);
+            let (up, down) = (&der.xdot[2 * m], &der.xdot[2 * m + 1]);
             out[i] = Some(DVector::from_fn(FULL.len(), |r, _| {
                 0.5 * (up[FULL[r]] - down[FULL[r]])
             }));
+            if cols[i].0 == 0 && cols[i].1 == idx::V {
+                let (up, down) = (&der.aero[2 * m], &der.aero[2 * m + 1]);
+                ev.v_aero = Some(std::array::from_fn(|r| 0.5 * (up[r] - down[r])));
+            }
         }
     }
     out

@@ -409,7 +409,7 @@ fn analyse_into(ctx: &Context, t: &TrimPoint, warm: bool, meta: &SweepMeta, p: &
     stage_time::add(stage_time::MODES, t0);
     let t0 = std::time::Instant::now();
     p.status = "converged".into();
-    p.statics = Some(stability::static_stability(ctx, t));
+    p.statics = Some(stability::static_stability(ctx, t, Some(&lin)));
     stage_time::add(stage_time::STATICS, t0);
     p.linearisation_error = Some(lin.max_relative_error);
     if keep_matrices {
