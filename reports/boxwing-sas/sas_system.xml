@@ -38,7 +38,7 @@
   <channel name="fq-sas loops">
     <pure_gain name="fq-sas/pitch-damper">
       <input>fq-sas/q-sensed</input>
-      <gain>0.9057887877854016</gain>
+      <gain>0.9269665262916967</gain>
     </pure_gain>
     <washout_filter name="fq-sas/r-washed">
       <input>fq-sas/r-sensed</input>
@@ -46,19 +46,19 @@
     </washout_filter>
     <pure_gain name="fq-sas/yaw-damper">
       <input>fq-sas/r-washed</input>
-      <gain>0.5570289115403448</gain>
+      <gain>0.5571580664102074</gain>
     </pure_gain>
     <pure_gain name="fq-sas/roll-damper">
       <input>fq-sas/p-sensed</input>
-      <gain>-0.7302526563915673</gain>
+      <gain>-0.7301992607402914</gain>
     </pure_gain>
     <pure_gain name="fq-sas/sideslip">
       <input>fq-sas/beta-sensed</input>
-      <gain>0.029008898149078987</gain>
+      <gain>0.02678625406799398</gain>
     </pure_gain>
     <pure_gain name="fq-sas/alpha">
       <input>fq-sas/alpha-sensed</input>
-      <gain>-2.2256111766754496</gain>
+      <gain>-2.216218589666778</gain>
     </pure_gain>
     <summer name="fq-sas/elevator-sum">
       <input>fq-sas/pitch-damper</input>

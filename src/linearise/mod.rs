@@ -239,7 +239,7 @@ pub struct Linearisation {
     pub evaluations: usize,
     /// The derivatives of the aerodynamic body force (0-2, N/rad) and moment about the CG
     /// (3-5, N·m/rad) with respect to the sideslip at constant airspeed, in straight
-    /// flight at zero sideslip (to [`SYMMETRIC_V`]) where the v lane met a kink (most
+    /// flight at zero sideslip (|v|/V at most 1e-14) where the v lane met a kink (most
     /// models' |β|, or a sideslip table's breakpoint at 0):
     /// the half difference of the one-sided derivatives along ±v that the v column is
     /// taken from, the limit of central differences. The static checks' Cnβ and Clβ
