@@ -52,47 +52,48 @@ struct Coeffs {
     cn: f64,
 }
 
-fn coeffs(ctx: &Context, ev: &Evaluation) -> Coeffs {
+/// Lift, drag and the stability-axis roll and yaw moments of a body-axis force `f` and
+/// moment `mo` at angle of attack α (`sa`, `ca`: its sine and cosine).
+fn stability_axes(f: [f64; 3], mo: [f64; 3], (sa, ca): (f64, f64)) -> [f64; 4] {
+    [
+        f[0] * sa - f[2] * ca,
+        -f[0] * ca - f[2] * sa,
+        mo[0] * ca + mo[2] * sa,
+        -mo[0] * sa + mo[2] * ca,
+    ]
+}
+
+/// The coefficients of lift, drag, pitching moment `pitch`, and the stability-axis roll
+/// and yaw moments ([`stability_axes`]), at dynamic pressure `qbar`.
+fn to_coeffs(ctx: &Context, qbar: f64, [lift, drag, l_s, n_s]: [f64; 4], pitch: f64) -> Coeffs {
     let m = &ctx.model.metrics();
-    let qs = ev.qbar * m.wing_area;
-    let (sa, ca) = ev.alpha.sin_cos();
-    let f = ev.aero_force;
-    let mo = ev.aero_moment;
-    let lift = f[0] * sa - f[2] * ca;
-    let drag = -f[0] * ca - f[2] * sa;
-    // stability-axis roll and yaw moments
-    let l_s = mo[0] * ca + mo[2] * sa;
-    let n_s = -mo[0] * sa + mo[2] * ca;
+    let qs = qbar * m.wing_area;
     Coeffs {
         cl: lift / qs,
         cd: drag / qs,
-        cm: mo[1] / (qs * m.chord),
+        cm: pitch / (qs * m.chord),
         cl_roll: l_s / (qs * m.wingspan),
         cn: n_s / (qs * m.wingspan),
     }
 }
 
+fn coeffs(ctx: &Context, ev: &Evaluation) -> Coeffs {
+    let axes = stability_axes(ev.aero_force, ev.aero_moment, ev.alpha.sin_cos());
+    to_coeffs(ctx, ev.qbar, axes, ev.aero_moment[1])
+}
+
 /// The derivatives of [`coeffs`] along a change of the state with the aerodynamic force
 /// and moment changing by `dfm` (rows as [`eom::Jacobian::aero_dx`]) and the angle of
 /// attack by `d_alpha` (1 along α, 0 along β), the dynamic pressure held (a change of α
-/// or β at constant airspeed and altitude).
+/// or β at constant airspeed and altitude). The axes turn with α: d(lift, drag, l, n)/dα
+/// at a fixed body-axis load is (−drag, lift, n, −l).
 fn coeff_slopes(ctx: &Context, ev: &Evaluation, dfm: &[f64; 6], d_alpha: f64) -> Coeffs {
-    let m = &ctx.model.metrics();
-    let qs = ev.qbar * m.wing_area;
-    let (sa, ca) = ev.alpha.sin_cos();
-    let (f, mo) = (ev.aero_force, ev.aero_moment);
-    let (df, dm) = ([dfm[0], dfm[1], dfm[2]], [dfm[3], dfm[4], dfm[5]]);
-    let lift = df[0] * sa - df[2] * ca + (f[0] * ca + f[2] * sa) * d_alpha;
-    let drag = -df[0] * ca - df[2] * sa + (f[0] * sa - f[2] * ca) * d_alpha;
-    let l_s = dm[0] * ca + dm[2] * sa + (-mo[0] * sa + mo[2] * ca) * d_alpha;
-    let n_s = -dm[0] * sa + dm[2] * ca - (mo[0] * ca + mo[2] * sa) * d_alpha;
-    Coeffs {
-        cl: lift / qs,
-        cd: drag / qs,
-        cm: dm[1] / (qs * m.chord),
-        cl_roll: l_s / (qs * m.wingspan),
-        cn: n_s / (qs * m.wingspan),
-    }
+    let sc = ev.alpha.sin_cos();
+    let [lift, drag, l_s, n_s] = stability_axes(ev.aero_force, ev.aero_moment, sc);
+    let d = stability_axes([dfm[0], dfm[1], dfm[2]], [dfm[3], dfm[4], dfm[5]], sc);
+    let turn = [-drag, lift, n_s, -l_s];
+    let axes = std::array::from_fn(|i| d[i] + turn[i] * d_alpha);
+    to_coeffs(ctx, ev.qbar, axes, dfm[4])
 }
 
 /// Evaluate the static checks at a converged trim, linearised as `lin` (when it was).
@@ -152,8 +153,7 @@ fn checks(
     };
     let h = fd_step.unwrap_or(1e-4);
     // at the trim itself (straight flight: no rates to take out) the trim's own evaluation
-    let straight = [idx::P, idx::Q, idx::R].iter().all(|&i| x0[i] == 0.0);
-    let c0 = if straight {
+    let c0 = if trim.straight() {
         coeffs(ctx, &trim.evaluation)
     } else {
         at(&mut ws, a0, b0)

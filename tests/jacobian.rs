@@ -309,13 +309,13 @@ const STATIC_AGREEMENT: f64 = 1e-11;
 const N_ALPHA_AGREEMENT: f64 = 2.5e-11;
 
 /// Returns the worst relative disagreement of (the statics, n/α), and how many slopes
-/// were compared (exact or one-sided).
+/// were compared exact and one-sided.
 fn static_slopes_agree(
     name: &str,
     ctx: Context,
     t: &TrimPoint,
     on_switch: bool,
-) -> (f64, f64, usize) {
+) -> (f64, f64, usize, usize) {
     use fq::stability::{static_stability, static_stability_fd};
     let ctx = &ctx;
     let exact = t.exact_wind_slopes(ctx);
@@ -330,7 +330,7 @@ fn static_slopes_agree(
         s.checks.iter().find(|c| c.id == id).unwrap().value
     };
     let mut worst: f64 = 0.0;
-    let mut compared = 0;
+    let (mut exact_n, mut sided_n) = (0, 0);
     for (id, on) in [
         ("dcm_dcl", exact.0.is_some()),
         ("cn_beta", exact.1.is_some() || sided),
@@ -343,6 +343,12 @@ fn static_slopes_agree(
             continue;
         }
         let one_sided = id != "dcm_dcl" && sided;
+        if one_sided && on_switch {
+            // the stencil's points at β ± h round to Mach 0.90000000000000013 (their
+            // velocity components recomposed), past the flap switch, as n/α's do
+            println!("{name} {id}: one-sided {e}, differenced {a} (the switch point)");
+            continue;
+        }
         // through the kink central differences may carry an h term besides h² (an odd
         // function such as β·|β|: the 737's side force from its drag table's |β|, turned
         // from wind to body axes): both removed from the steps h, h/2 and h/4; a smooth
@@ -354,12 +360,6 @@ fn static_slopes_agree(
         };
         let rel = (e - r).abs() / r.abs();
         let how = if one_sided { "one-sided" } else { "exact" };
-        if one_sided && on_switch {
-            // the stencil's points at β ± h round to Mach 0.90000000000000013 (their
-            // velocity components recomposed), past the flap switch, as n/α's do
-            println!("{name} {id}: one-sided {e}, differenced {a} (the switch point)");
-            continue;
-        }
         println!(
             "{name} {id}: {how} {e:.12e}, extrapolated {r:.12e} ({rel:.1e}); at h alone {:.1e}",
             (a - r).abs() / r.abs()
@@ -369,29 +369,34 @@ fn static_slopes_agree(
             "{name} {id}: {e} against {r} ({rel:.2e})"
         );
         worst = worst.max(rel);
-        compared += 1;
+        if one_sided {
+            sided_n += 1;
+        } else {
+            exact_n += 1;
+        }
     }
     let (nx, nf) = (lx.n_alpha_g_per_rad, lf.n_alpha_g_per_rad);
     if on_switch {
         println!("{name} n/alpha: exact {nx}, differenced {nf} (the switch point)");
-        return (worst, 0.0, compared);
+        return (worst, 0.0, exact_n, sided_n);
     }
     let rel_n = (nx - nf).abs() / nf.abs();
     assert!(
         rel_n <= N_ALPHA_AGREEMENT,
         "{name} n/alpha: {nx} against {nf} ({rel_n:.2e})"
     );
-    (worst, rel_n, compared)
+    (worst, rel_n, exact_n, sided_n)
 }
 
 #[test]
 fn exact_static_slopes_match_extrapolated_differences() {
     let ac = Aircraft::load(&common::repo("data/boxwing.xml")).unwrap();
-    let (mut worst, mut worst_n, mut exact) = (0.0f64, 0.0f64, 0);
-    let mut tally = |(w, n, k): (f64, f64, usize)| {
+    let (mut worst, mut worst_n, mut exact, mut sided) = (0.0f64, 0.0f64, 0, 0);
+    let mut tally = |(w, n, k, s): (f64, f64, usize, usize)| {
         worst = worst.max(w);
         worst_n = worst_n.max(n);
         exact += k;
+        sided += s;
     };
     for (label, spec) in boxwing_points() {
         let ctx = Context::new(&ac).unwrap();
@@ -406,8 +411,11 @@ fn exact_static_slopes_match_extrapolated_differences() {
     }
     let root = common::jsbsim_root();
     if root.is_none() {
-        println!("JSBSim fixtures not compared: no jsbsim venv (the box wing's points only)");
+        println!(
+            "JSBSim fixtures not compared: no jsbsim venv (the box wing's points only, no one-sided slopes)"
+        );
     }
+    let fixtures = root.is_some();
     if let Some(root) = root {
         for_each_fixture_trim(&root, |name, ac, t, on_switch| {
             tally(static_slopes_agree(
@@ -418,6 +426,13 @@ fn exact_static_slopes_match_extrapolated_differences() {
             ));
         });
     }
-    println!("{exact} slopes compared; worst {worst:.2e}, n/alpha worst {worst_n:.2e}");
+    println!(
+        "{exact} exact and {sided} one-sided slopes compared; worst {worst:.2e}, n/alpha worst {worst_n:.2e}"
+    );
     assert!(exact > 0);
+    // the symmetric fixtures' Cnβ and Clβ must come from the one-sided derivatives: were
+    // they differenced again, the bit-for-bit branch above would pass them unnoticed
+    if fixtures {
+        assert!(sided > 0, "no one-sided Cnβ/Clβ on the JSBSim fixtures");
+    }
 }

@@ -480,10 +480,9 @@ pub fn linearise(ctx: &Context, trim: &TrimPoint, opt: &Options) -> crate::Resul
     // at v = 0, ∂(u, v, w)/∂β = (0, V, 0) at constant airspeed and α; a symmetric trim
     // ends with v at rounding level (the f16's 1e-17 m/s), where the direction's u and w
     // components, v/V of its v component, are below the slopes' own rounding
-    let straight = [idx::P, idx::Q, idx::R].iter().all(|&i| x0[i] == 0.0);
     let sideslip_aero_slopes = ev
         .v_aero
-        .filter(|_| straight && x0[idx::V].abs() <= SYMMETRIC_V * vt)
+        .filter(|_| trim.straight() && x0[idx::V].abs() <= SYMMETRIC_V * vt)
         .map(|d| d.map(|v| v * vt));
     let (lon_b, lon_s) = longitudinal_forms(&full, &x0, vt);
     let (lat_b, lat_s) = lateral_forms(&full, &x0, vt);

@@ -384,12 +384,17 @@ impl TrimPoint {
     /// differenced instead (a turn, `--jacobian fd`, a kink along the direction).
     pub fn exact_wind_slopes(&self, ctx: &Context) -> (Option<[f64; 6]>, Option<[f64; 6]>) {
         let x = &self.state;
-        let straight = [idx::P, idx::Q, idx::R].iter().all(|&i| x[i] == 0.0);
         self.exact
             .as_ref()
-            .filter(|_| straight && ctx.jacobian == eom::JacobianMethod::Exact)
+            .filter(|_| self.straight() && ctx.jacobian == eom::JacobianMethod::Exact)
             .and_then(|j| j.model_at(ctx, x, &self.controls))
             .map_or((None, None), |j| j.aero_wind_slopes(x))
+    }
+    /// Whether the trim is in straight flight: no body rates (p = q = r = 0 exactly).
+    pub fn straight(&self) -> bool {
+        [idx::P, idx::Q, idx::R]
+            .iter()
+            .all(|&i| self.state[i] == 0.0)
     }
     /// Whether the trim converged.
     pub fn converged(&self) -> bool {
