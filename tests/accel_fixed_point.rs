@@ -327,3 +327,63 @@ fn steady_trims_reach_the_fixed_point_trim() {
         eprintln!("{what}: unknowns {d:.2e}, forces at the trim {at:.2e}, off it {away:.2e}");
     }
 }
+
+/// The tiny aircraft with its pitch-trim command written from the pilot's load factors:
+/// 1e-3·n_z·|n_y| (a kink at n_y = 0, on the accelerations' own lanes), plus 1e-6 of each
+/// of `more` (further accelerations read).
+fn tiny_with_load_factors(more: &[&str]) -> Aircraft {
+    let extra: String = more
+        .iter()
+        .map(|p| format!("<product><value>1e-6</value><property>{p}</property></product>"))
+        .collect();
+    let xml = std::fs::read_to_string(format!("{ROOT}/tests/fixtures/models/tiny.xml"))
+        .unwrap()
+        .replacen(
+            r#"<channel name="Pitch">"#,
+            &format!(
+                r#"<channel name="Pitch">
+      <fcs_function name="load factor trim">
+        <function><sum>
+          <product><value>1e-3</value><property>accelerations/n-pilot-z-norm</property>
+            <abs><property>accelerations/n-pilot-y-norm</property></abs></product>
+          {extra}
+        </sum></function>
+        <output>fcs/pitch-trim-cmd-norm</output>
+      </fcs_function>"#
+            ),
+            1,
+        );
+    assert!(xml.contains("load factor trim"));
+    let path = std::path::PathBuf::from(format!("{ROOT}/tests/fixtures/models/tiny_ny.xml"));
+    Aircraft::from_xml_str(&xml, &path).unwrap()
+}
+
+/// A statement that overwrites an input and reads an acceleration (the tiny aircraft's
+/// pitch-trim command written from its load factors, `tiny_with_load_factors`) changes
+/// from pass to pass, so the cut passes rerun its readers too: they give what whole passes
+/// give, to the bit, and so do the exact Jacobians. (They did not: the statement was
+/// rerun for overwriting an input, and a statement rerun for that reason was taken to
+/// keep its value, so the elevator that reads it kept the first pass's; off the trim the
+/// fixed point then stopped at the second pass's load factor, q̇ off by 1.1 %.)
+#[test]
+fn an_input_overwritten_from_an_acceleration_reruns_its_readers() {
+    let ac = tiny_with_load_factors(&[]);
+    let ctx = Context::new(&ac).unwrap();
+    let mut c = ac.controls();
+    c.elevator = 0.01;
+    let mut x = [0.0; fq::eom::N_STATES];
+    x[0] = 60.0;
+    x[2] = 3.0;
+    x[11] = 1000.0;
+    let mut off = x;
+    off[1] = 1.0;
+    off[3] = 0.1;
+    for x in [x, off] {
+        same_both_ways(
+            &ctx,
+            &x,
+            &c,
+            "tiny with its pitch trim from its load factors",
+        );
+    }
+}

@@ -308,14 +308,19 @@ fn accel_slice(
     });
     let engine_inputs: HashSet<usize> = engines.iter().flat_map(engine_reads).collect();
     let mut rerun = vec![false; n];
+    // the statements whose value may change from pass to pass (their target is in
+    // changed_props)
+    let mut changes = vec![false; n];
     let mut changed_props: HashSet<usize> = accel_inputs.clone();
     for &k in &run {
         if phase[k] == 2 {
             rerun[k] = true;
+            changes[k] = true;
             changed_props.insert(b.stmts[k].target);
         }
         // every pass sets the inputs first: a statement that overwrites one must write
-        // again after it (its value is what it was, so its readers need not rerun)
+        // again after it (if it reads nothing that changed, its value is what it was and
+        // its readers need not rerun; if it does, they must, below)
         if inputs.contains(&b.stmts[k].target) {
             rerun[k] = true;
         }
@@ -328,7 +333,7 @@ fn accel_slice(
             }
         }
         for &k in &run {
-            if rerun[k] {
+            if changes[k] {
                 continue;
             }
             let hit = reads[k].iter().any(|p| {
@@ -336,6 +341,7 @@ fn accel_slice(
             });
             if hit {
                 rerun[k] = true;
+                changes[k] = true;
                 changed = true;
                 let t = b.stmts[k].target;
                 changed_props.insert(t);
