@@ -476,6 +476,9 @@ fn bin<S: Scalar>(b: Bin, x: S, y: S) -> S {
 /// Depth of the fixed stack of [`run`]; deeper programs use a heap stack.
 pub const FAST_STACK: usize = 64;
 
+/// Depth of the smaller fixed stack [`run`] takes for programs shallower than it (most).
+const SHALLOW_STACK: usize = 16;
+
 /// Run compiled ops over `values`. `stack` is scratch for programs deeper than
 /// [`FAST_STACK`] (its capacity must be the program's maximum depth for the
 /// run to be allocation-free); `max_depth` is the program's depth. Generic over the
@@ -488,8 +491,12 @@ pub fn run<S: Scalar>(
     tables: &[Table],
     max_depth: usize,
 ) {
-    if max_depth < FAST_STACK {
-        run_fast(ops, values, tables);
+    // the smaller stack where it serves: the array is cleared on every run, and for a
+    // dual number with 16 lanes the full one is 8.7 kB
+    if max_depth < SHALLOW_STACK {
+        run_fast::<S, SHALLOW_STACK>(ops, values, tables);
+    } else if max_depth < FAST_STACK {
+        run_fast::<S, FAST_STACK>(ops, values, tables);
     } else {
         run_vec(ops, values, stack, tables);
     }
@@ -531,40 +538,41 @@ fn clamp_or_keep<S: Scalar>(a: S, b: S, c: S) -> S {
 
 /// The interpreter with a fixed stack on the machine stack. Indices are
 /// masked, so even a malformed program cannot panic (it computes garbage).
-fn run_fast<S: Scalar>(ops: &[Op], values: &mut [S], tables: &[Table]) {
-    const M: usize = FAST_STACK - 1;
-    let mut st = [S::default(); FAST_STACK];
+/// `D` (a power of two) is the stack's depth.
+fn run_fast<S: Scalar, const D: usize>(ops: &[Op], values: &mut [S], tables: &[Table]) {
+    let mask: usize = D - 1;
+    let mut st = [S::default(); D];
     let mut sp: usize = 0;
     let mut keys = [S::default(); 8];
     for op in ops {
         match *op {
             Op::Const(v) => {
-                st[sp & M] = S::cst(v);
+                st[sp & mask] = S::cst(v);
                 sp = sp.wrapping_add(1);
             }
             Op::Load(i) => {
-                st[sp & M] = load(values, i);
+                st[sp & mask] = load(values, i);
                 sp = sp.wrapping_add(1);
             }
             Op::Store(i) => {
                 sp = sp.wrapping_sub(1);
                 if let Some(s) = values.get_mut(i as usize) {
-                    *s = st[sp & M];
+                    *s = st[sp & mask];
                 }
             }
             Op::LoadMul(a, b) => {
-                st[sp & M] = load(values, a) * load(values, b);
+                st[sp & mask] = load(values, a) * load(values, b);
                 sp = sp.wrapping_add(1);
             }
             Op::Table1P(t, i) => {
-                st[sp & M] = tables
+                st[sp & mask] = tables
                     .get(t as usize)
                     .map(|tb| tb.lookup_s(&[load(values, i)]))
                     .unwrap_or_default();
                 sp = sp.wrapping_add(1);
             }
             Op::Table2P(t, i, j) => {
-                st[sp & M] = tables
+                st[sp & mask] = tables
                     .get(t as usize)
                     .map(|tb| tb.lookup_s(&[load(values, i), load(values, j)]))
                     .unwrap_or_default();
@@ -572,8 +580,8 @@ fn run_fast<S: Scalar>(ops: &[Op], values: &mut [S], tables: &[Table]) {
             }
             Op::Add | Op::Sub | Op::Mul => {
                 sp = sp.wrapping_sub(1);
-                let y = st[sp & M];
-                let t = &mut st[sp.wrapping_sub(1) & M];
+                let y = st[sp & mask];
+                let t = &mut st[sp.wrapping_sub(1) & mask];
                 match op {
                     Op::Add => *t = *t + y,
                     Op::Sub => *t = *t - y,
@@ -581,57 +589,57 @@ fn run_fast<S: Scalar>(ops: &[Op], values: &mut [S], tables: &[Table]) {
                 }
             }
             Op::AddConst(c) => {
-                let t = &mut st[sp.wrapping_sub(1) & M];
+                let t = &mut st[sp.wrapping_sub(1) & mask];
                 *t = *t + c;
             }
             Op::SubLoad(i) => {
-                let t = &mut st[sp.wrapping_sub(1) & M];
+                let t = &mut st[sp.wrapping_sub(1) & mask];
                 *t = *t - load(values, i);
             }
             Op::MulLoad(i) => {
-                let t = &mut st[sp.wrapping_sub(1) & M];
+                let t = &mut st[sp.wrapping_sub(1) & mask];
                 *t = *t * load(values, i);
             }
             Op::AddLoad(i) => {
-                let t = &mut st[sp.wrapping_sub(1) & M];
+                let t = &mut st[sp.wrapping_sub(1) & mask];
                 *t = *t + load(values, i);
             }
             Op::MulConst(c) => {
-                let t = &mut st[sp.wrapping_sub(1) & M];
+                let t = &mut st[sp.wrapping_sub(1) & mask];
                 *t = *t * c;
             }
             Op::BinLoad(b, i) => {
-                let t = &mut st[sp.wrapping_sub(1) & M];
+                let t = &mut st[sp.wrapping_sub(1) & mask];
                 *t = bin(b, *t, load(values, i));
             }
             Op::BinConst(b, c) => {
-                let t = &mut st[sp.wrapping_sub(1) & M];
+                let t = &mut st[sp.wrapping_sub(1) & mask];
                 *t = bin(b, *t, S::cst(c));
             }
             Op::Un(u) => {
-                let t = &mut st[sp.wrapping_sub(1) & M];
+                let t = &mut st[sp.wrapping_sub(1) & mask];
                 *t = un(u, *t);
             }
             Op::Bin(b) => {
                 sp = sp.wrapping_sub(1);
-                let y = st[sp & M];
-                let t = &mut st[sp.wrapping_sub(1) & M];
+                let y = st[sp & mask];
+                let t = &mut st[sp.wrapping_sub(1) & mask];
                 *t = bin(b, *t, y);
             }
             Op::IfCmp(cmp) => {
-                let c = st[sp.wrapping_sub(1) & M];
-                let b = st[sp.wrapping_sub(2) & M];
-                let y = st[sp.wrapping_sub(3) & M];
-                let x = st[sp.wrapping_sub(4) & M];
+                let c = st[sp.wrapping_sub(1) & mask];
+                let b = st[sp.wrapping_sub(2) & mask];
+                let y = st[sp.wrapping_sub(3) & mask];
+                let x = st[sp.wrapping_sub(4) & mask];
                 sp = sp.wrapping_sub(3);
-                st[sp.wrapping_sub(1) & M] = if_cmp(cmp, x, y, b, c);
+                st[sp.wrapping_sub(1) & mask] = if_cmp(cmp, x, y, b, c);
             }
             Op::IfThen | Op::Clamp => {
-                let c = st[sp.wrapping_sub(1) & M];
-                let b = st[sp.wrapping_sub(2) & M];
-                let a = st[sp.wrapping_sub(3) & M];
+                let c = st[sp.wrapping_sub(1) & mask];
+                let b = st[sp.wrapping_sub(2) & mask];
+                let a = st[sp.wrapping_sub(3) & mask];
                 sp = sp.wrapping_sub(2);
-                st[sp.wrapping_sub(1) & M] = if matches!(op, Op::IfThen) {
+                st[sp.wrapping_sub(1) & mask] = if matches!(op, Op::IfThen) {
                     if a.re() != 0.0 { b } else { c }
                 } else {
                     clamp_or_keep(a, b, c)
@@ -643,13 +651,13 @@ fn run_fast<S: Scalar>(ops: &[Op], values: &mut [S], tables: &[Table]) {
                         let n = tb.dims().min(keys.len());
                         for k in (0..n).rev() {
                             sp = sp.wrapping_sub(1);
-                            keys[k] = st[sp & M];
+                            keys[k] = st[sp & mask];
                         }
                         tb.lookup_s(&keys[..n])
                     }
                     None => S::default(),
                 };
-                st[sp & M] = v;
+                st[sp & mask] = v;
                 sp = sp.wrapping_add(1);
             }
             Op::Switch(n) | Op::Interp(n) => {
@@ -661,7 +669,7 @@ fn run_fast<S: Scalar>(ops: &[Op], values: &mut [S], tables: &[Table]) {
                     None => S::default(),
                 };
                 sp = base;
-                st[sp & M] = v;
+                st[sp & mask] = v;
                 sp = sp.wrapping_add(1);
             }
         }
@@ -860,6 +868,34 @@ mod tests {
         run(&ops, &mut v3, &mut st, &[], m);
         assert_eq!(v3[slot].to_bits(), r.to_bits());
         r
+    }
+
+    /// Programs of every stack depth, on either side of the two fixed stacks' sizes
+    /// ([`SHALLOW_STACK`], [`FAST_STACK`]) and past them (the heap stack), give the same
+    /// as the stack-vector interpreter, to the bit: x·(x·(…·(x + 1)…)) nested n deep,
+    /// with x = 1.5, whose operands pile up on the stack before the innermost sum.
+    #[test]
+    fn every_stack_depth_runs_alike() {
+        for n in [1, 14, 15, 16, 17, 40, 62, 63, 64, 65, 90] {
+            let mut e = Expr::Bin(
+                Bin::Add,
+                Box::new(Expr::Prop(0)),
+                Box::new(Expr::Const(1.0)),
+            );
+            for _ in 0..n {
+                e = Expr::Bin(Bin::Mul, Box::new(Expr::Prop(0)), Box::new(e));
+            }
+            let (mut d, mut depth) = (0, 0);
+            compile(&e, &mut Vec::new(), &mut d, &mut depth);
+            assert!(depth > n as usize, "depth {depth} for {n} nested products");
+            let mut v = [1.5];
+            let want = 2.5 * 1.5f64.powi(n);
+            let got = eval(&e, &mut v);
+            assert!(
+                (got - want).abs() <= TOL * want,
+                "depth {n}: {got} vs {want}"
+            );
+        }
     }
 
     #[test]
