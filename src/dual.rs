@@ -273,6 +273,32 @@ pub const LANES: usize = 16;
 /// The dual number the model's exact Jacobian is taken with.
 pub type Tangent = Dual<LANES>;
 
+/// Lanes past a [`Tangent`]'s in a [`Wide`] dual number: one per acceleration an FCS
+/// reads (pilot load factors and the like), fed to the model as an input of its own, so
+/// that one pass gives the derivatives with respect to the accelerations as well as to
+/// the [`Tangent`] lanes (the fixed point's derivative then follows by the implicit
+/// function theorem: `crate::model`'s compiled evaluation).
+pub const ACCEL_LANES: usize = 4;
+
+/// Width of [`Wide`]: [`LANES`] then [`ACCEL_LANES`].
+pub const WIDE_LANES: usize = LANES + ACCEL_LANES;
+
+/// A [`Tangent`]'s lanes and [`ACCEL_LANES`] more. The kink and jump records keep the
+/// [`Tangent`] lanes only; a kink whose key moves along one of the further lanes, or a
+/// switch between branches that differ along them, is recorded apart
+/// ([`take_wide_coupled`]), as there a lane's one-sided (or mean-rule) choice depends on
+/// the part of its tangent that the further lanes stand for.
+pub type Wide = Dual<WIDE_LANES>;
+
+impl Tangent {
+    /// The same value and lanes as a [`Wide`] number, its further lanes zero.
+    pub fn widen(self) -> Wide {
+        let mut d = [0.0; WIDE_LANES];
+        d[..LANES].copy_from_slice(&self.d);
+        Dual { v: self.v, d }
+    }
+}
+
 /// The lane of each differentiated input in a [`Tangent`].
 pub mod lane {
     /// Geometric altitude, m.
@@ -303,6 +329,56 @@ thread_local! {
     static ONE_SIDED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
     static KINK_KEYS: std::cell::RefCell<KinkKeys> =
         const { std::cell::RefCell::new(KinkKeys { keys: Vec::new(), complete: true }) };
+    static WIDE_COUPLED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Whether an evaluation on [`Wide`] numbers on this thread met, since the last call, a
+/// kink or jump whose key moves along a lane past the [`Tangent`] ones, or a switch on its
+/// kink whose branches differ along one; and reset. Where none did, each [`Tangent`]
+/// lane's branches are those its total tangent (with the further lanes' share added)
+/// takes.
+pub fn take_wide_coupled() -> bool {
+    WIDE_COUPLED.with(|c| c.replace(false))
+}
+
+/// Record a coupling for [`take_wide_coupled`] when any of `d`'s lanes past the
+/// [`Tangent`] ones is not zero.
+fn note_wide(d: &[f64]) {
+    if d.iter().skip(LANES).any(|&x| x != 0.0) {
+        WIDE_COUPLED.with(|c| c.set(true));
+    }
+}
+
+/// Everything [`take_kinks`], [`take_kink_keys`] and [`take_jumps`] return, taken at once
+/// ([`take_record`]) so that an evaluation's record can be kept apart and added back
+/// ([`merge_record`]).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct KinkRecord {
+    kinks: u32,
+    jumps: u32,
+    keys: KinkKeys,
+}
+
+/// The whole kink and jump record since the last take, and reset.
+pub fn take_record() -> KinkRecord {
+    let keys = take_kink_keys();
+    KinkRecord {
+        kinks: KINKS.with(|c| c.replace(0)),
+        jumps: take_jumps(),
+        keys,
+    }
+}
+
+/// Add a record taken by [`take_record`] to the current one.
+pub fn merge_record(r: KinkRecord) {
+    KINKS.with(|c| c.set(c.get() | r.kinks));
+    JUMPS.with(|c| c.set(c.get() | r.jumps));
+    if !r.keys.complete {
+        KINK_KEYS.with(|c| c.borrow_mut().complete = false);
+    }
+    for k in &r.keys.keys {
+        record_kink_key(k);
+    }
 }
 
 /// At most this many distinct kinked keys' tangents are kept ([`take_kink_keys`]); past
@@ -463,8 +539,8 @@ impl<const N: usize> Dual<N> {
     /// (0 for other widths: the kink and jump records are [`Tangent`] lanes).
     fn moving_lanes(&self) -> u32 {
         let mut m = 0u32;
-        if N == LANES {
-            for (i, d) in self.d.iter().enumerate().take(32) {
+        if N >= LANES {
+            for (i, d) in self.d.iter().enumerate().take(LANES) {
                 if *d != 0.0 {
                     m |= 1 << i;
                 }
@@ -775,10 +851,13 @@ impl<const N: usize> Scalar for Dual<N> {
         }
     }
     fn mark_kink(self) {
+        if N > LANES {
+            note_wide(&self.d);
+        }
         let m = self.moving_lanes();
         if m != 0 {
             KINKS.with(|c| c.set(c.get() | m));
-            record_kink_key(&self.d);
+            record_kink_key(&self.d[..LANES]);
         }
     }
     fn mark_jump(self) {
@@ -804,6 +883,10 @@ impl<const N: usize> Scalar for Dual<N> {
     }
     fn switch_sided(b: Self, c: Self, sel_b: bool, along: Self, pos_b: bool, neg_b: bool) -> Self {
         let (sel, other) = if sel_b { (b, c) } else { (c, b) };
+        if N > LANES {
+            let diff = b - c;
+            note_wide(&diff.d);
+        }
         if !one_sided() {
             return sel.mean_tangent(other, along);
         }
@@ -824,6 +907,10 @@ impl<const N: usize> Scalar for Dual<N> {
     }
     fn mean_tangent(self, o: Self, along: Self) -> Self {
         along.mark_kink();
+        if N > LANES {
+            let diff = self - o;
+            note_wide(&diff.d);
+        }
         Dual {
             v: self.v,
             d: std::array::from_fn(|i| {
@@ -952,5 +1039,43 @@ mod tests {
         }
         // off again once dropped
         assert_eq!(f(x).d, [0.5, -0.5]);
+    }
+
+    /// On [`Wide`] numbers a kink whose key moves along a lane past the [`Tangent`] ones
+    /// (|a| at 0 with a on lane 16, a clamp's bound, a tie of min and max), or a
+    /// continuous switch between branches that differ along one, is told apart
+    /// ([`take_wide_coupled`]); a kink on the [`Tangent`] lanes alone is not, and is
+    /// recorded on them as on a [`Tangent`]; off a kink nothing is told.
+    #[test]
+    fn wide_kinks_that_move_along_the_further_lanes_are_told_apart() {
+        let on = |l: usize| Wide::var(0.0, l);
+        take_kinks();
+        take_wide_coupled();
+        let _ = on(LANES).abs();
+        assert!(take_wide_coupled(), "|a| at 0, a on lane {LANES}");
+        let _ = on(2).abs();
+        assert!(!take_wide_coupled(), "|v| at 0, v on lane 2");
+        assert_eq!(take_kinks(), 1 << 2, "the Tangent lane recorded");
+        let _ = (on(2) + on(LANES + 1)).clamp_s(Wide::cst(0.0), Wide::cst(1.0));
+        assert!(take_wide_coupled(), "on a clamp's bound");
+        let _ = on(LANES).min_s(Wide::cst(0.0));
+        assert!(take_wide_coupled(), "a tie of min");
+        let _ = on(LANES).max_s(Wide::cst(0.0));
+        assert!(take_wide_coupled(), "a tie of max");
+        let (b, c) = (on(LANES + 2), Wide::cst(0.0));
+        let _ = Wide::switch_sided(b, c, true, on(3), true, false);
+        assert!(
+            take_wide_coupled(),
+            "a switch whose branches differ on lane {}",
+            LANES + 2
+        );
+        let _ = Wide::switch_sided(on(5), c, true, on(3), true, false);
+        assert!(
+            !take_wide_coupled(),
+            "a switch whose branches differ on Tangent lanes"
+        );
+        let _ = Wide::var(1.0, LANES).abs();
+        assert!(!take_wide_coupled(), "|a| off its kink");
+        take_kinks();
     }
 }

@@ -27,6 +27,14 @@ fn same_both_ways(ctx: &Context, x: &fq::eom::StateVec, c: &fq::model::Controls,
     let jb = jacobian(ctx, &mut full, x, c);
     assert!(ja.is_some(), "{what}: no exact Jacobian");
     assert_eq!(ja, jb, "{what}: exact Jacobian");
+    // the tangent iteration's passes after the first are cut too
+    fast.iterate_tangent = true;
+    full.iterate_tangent = true;
+    let ja = jacobian(ctx, &mut fast, x, c);
+    let jb = jacobian(ctx, &mut full, x, c);
+    assert!(ja.is_some(), "{what}: no iterated exact Jacobian");
+    assert!(fast.dual_passes() > 1, "{what}: no tangent iteration");
+    assert_eq!(ja, jb, "{what}: iterated exact Jacobian");
 }
 
 #[test]
@@ -328,6 +336,134 @@ fn steady_trims_reach_the_fixed_point_trim() {
     }
 }
 
+/// The largest difference of two Jacobians' entries, each as a fraction of the largest
+/// entry of its row (rows of ẋ span m/s² to rad/s², and an entry of 1e-20 beside one of
+/// 1e2 is rounding).
+fn worst_by_row(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(ra, rb)| {
+            let scale = ra.iter().chain(rb).fold(0.0f64, |m, v| m.max(v.abs()));
+            ra.iter()
+                .zip(rb)
+                .map(|(x, y)| {
+                    if scale > 0.0 {
+                        (x - y).abs() / scale
+                    } else {
+                        0.0
+                    }
+                })
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The rows of an exact Jacobian: ∂ẋ/∂x, ∂ẋ/∂u, ∂ẋ/∂gust, ∂ẋ/∂α̇, ∂ẋ/∂β̇ side by side,
+/// then the aerodynamic force and moment rows.
+fn rows(j: &fq::eom::Jacobian) -> Vec<Vec<f64>> {
+    let mut out: Vec<Vec<f64>> = (0..fq::eom::N_STATES)
+        .map(|i| {
+            let mut r = j.dx[i].to_vec();
+            r.extend_from_slice(&j.du[i]);
+            r.extend_from_slice(&j.dgust[i]);
+            r.push(j.d_alpha_dot[i]);
+            r.push(j.d_beta_dot[i]);
+            r
+        })
+        .collect();
+    out.extend(j.aero_dx.iter().map(|r| r.to_vec()));
+    out
+}
+
+/// How far the implicit fixed-point tangent may be from the iterated one, as a fraction of
+/// each row's largest entry. The iteration's last pass is fed the extrapolated fixed point
+/// and must give it back to 1e-13 (`TANGENT_SETTLED`); the two agree to rounding: the
+/// worst measured is 4.9e-16 (the f16's one-sided derivatives at its trim, 20 000 ft,
+/// Mach 0.70).
+const IMPLICIT_AGREEMENT: f64 = 2e-15;
+
+/// The derivative of the acceleration fixed point in one pass (the accelerations on lanes
+/// of their own, the implicit function theorem: `Compiled::evaluate_dual`) is the one the
+/// tangent iteration converges to (`Workspace::iterate_tangent`): the exact Jacobian, the
+/// one-sided derivatives along ±v, ±w (through the f16's Mach 0.70 breakpoint and its
+/// |β|), at and off the trims of the f16 and the Camel, to [`IMPLICIT_AGREEMENT`] of each
+/// row's largest entry; and it takes one pass where the iteration takes two or more. (The
+/// f22 reads accelerations too, but its passes carry values from one to the next, and it
+/// takes the iteration.)
+#[test]
+#[cfg_attr(
+    fq_no_jsbsim,
+    ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
+)]
+fn the_one_pass_fixed_point_tangent_is_the_iterated_one() {
+    let Some(root) = common::jsbsim_root_or_skip("accel_fixed_point") else {
+        return;
+    };
+    let cases = [
+        ("f16", 20_000.0 * FT, SpeedSpec::Mach(0.70)),
+        ("f16", 30_000.0 * FT, SpeedSpec::Mach(0.85)),
+        ("Camel", 3_000.0 * FT, SpeedSpec::Cas(70.0 * fq::units::KT)),
+    ];
+    let mut worst = 0.0f64;
+    for (name, h, speed) in cases {
+        let ac = Aircraft::load(&root.join(format!("aircraft/{name}/{name}.xml"))).unwrap();
+        let ctx = common::jsbsim_context(&ac);
+        let t = trim(&ctx, TrimSpec::level(h, speed)).unwrap();
+        assert!(t.converged(), "{name}: {:?}", t.status);
+        let mut off = t.state;
+        for (k, d) in [(1, 3.0), (3, 0.2), (4, 0.05), (5, -0.1), (2, 4.0)] {
+            off[k] += d;
+        }
+        for (x, at) in [(t.state, "trim"), (off, "off the trim")] {
+            let what = format!("{name} {h:.0} m {speed:?} {at}");
+            let mut one = ctx.model.workspace();
+            let mut iter = ctx.model.workspace();
+            iter.iterate_tangent = true;
+            let a = jacobian(&ctx, &mut one, &x, &t.controls).expect("exact Jacobian");
+            assert_eq!(one.dual_passes(), 1, "{what}: implicit passes");
+            let b = jacobian(&ctx, &mut iter, &x, &t.controls).expect("iterated Jacobian");
+            assert!(
+                iter.dual_passes() >= 2,
+                "{what}: iterated passes {}",
+                iter.dual_passes()
+            );
+            assert_eq!(a.f0, b.f0, "{what}: the values are the same pass's");
+            assert_eq!(a.kinked, b.kinked, "{what}: kinked lanes");
+            let e = worst_by_row(&rows(&a), &rows(&b));
+            assert!(e <= IMPLICIT_AGREEMENT, "{what}: Jacobian off by {e:.2e}");
+            worst = worst.max(e);
+            // one-sided along ±v and ±w
+            let dir = |k: usize, s: f64| {
+                let mut dx = [0.0; fq::eom::N_STATES];
+                dx[k] = s;
+                fq::eom::Direction {
+                    dx,
+                    alpha_dot: 0.0,
+                    beta_dot: 0.0,
+                    du: [0.0; 4],
+                }
+            };
+            let dirs = [dir(1, 1.0), dir(1, -1.0), dir(2, 1.0), dir(2, -1.0)];
+            let sa = fq::eom::one_sided_derivatives(&ctx, &mut one, &x, &t.controls, &dirs)
+                .expect("one-sided");
+            assert_eq!(one.dual_passes(), 1, "{what}: implicit one-sided passes");
+            let sb = fq::eom::one_sided_derivatives(&ctx, &mut iter, &x, &t.controls, &dirs)
+                .expect("iterated one-sided");
+            assert_eq!(sa.jumps, sb.jumps, "{what}: jumps");
+            let cols = |s: &fq::eom::OneSidedDerivatives| -> Vec<Vec<f64>> {
+                (0..fq::eom::N_STATES)
+                    .map(|i| s.xdot.iter().map(|d| d[i]).collect())
+                    .chain((0..6).map(|i| s.aero.iter().map(|d| d[i]).collect()))
+                    .collect()
+            };
+            let e = worst_by_row(&cols(&sa), &cols(&sb));
+            assert!(e <= IMPLICIT_AGREEMENT, "{what}: one-sided off by {e:.2e}");
+            worst = worst.max(e);
+        }
+    }
+    println!("implicit against iterated fixed-point tangent: worst {worst:.2e} of a row's largest");
+}
+
 /// The tiny aircraft with its pitch-trim command written from the pilot's load factors:
 /// 1e-3·n_z·|n_y| (a kink at n_y = 0, on the accelerations' own lanes), plus 1e-6 of each
 /// of `more` (further accelerations read).
@@ -356,6 +492,138 @@ fn tiny_with_load_factors(more: &[&str]) -> Aircraft {
     assert!(xml.contains("load factor trim"));
     let path = std::path::PathBuf::from(format!("{ROOT}/tests/fixtures/models/tiny_ny.xml"));
     Aircraft::from_xml_str(&xml, &path).unwrap()
+}
+
+/// [`tiny_with_load_factors`] (reading n_z and |n_y|) with a first-order lag (10 rad/s)
+/// between its pitch-trim sum and its elevator: a dynamic FCS state on the load-factor
+/// loop.
+fn tiny_with_load_factors_and_lag() -> Aircraft {
+    let xml = std::fs::read_to_string(format!("{ROOT}/tests/fixtures/models/tiny.xml"))
+        .unwrap()
+        .replacen(
+            r#"<channel name="Pitch">"#,
+            r#"<channel name="Pitch">
+      <fcs_function name="load factor trim">
+        <function><product><value>1e-3</value>
+          <property>accelerations/n-pilot-z-norm</property>
+          <abs><property>accelerations/n-pilot-y-norm</property></abs></product></function>
+        <output>fcs/pitch-trim-cmd-norm</output>
+      </fcs_function>"#,
+            1,
+        )
+        .replacen(
+            r#"<aerosurface_scale name="Elevator Control">
+        <input>fcs/pitch-trim-sum</input>"#,
+            r#"<lag_filter name="elevator lag">
+        <input>fcs/pitch-trim-sum</input>
+        <c1>10</c1>
+      </lag_filter>
+      <aerosurface_scale name="Elevator Control">
+        <input>fcs/elevator-lag</input>"#,
+            1,
+        );
+    assert!(xml.contains("elevator lag") && xml.contains("load factor trim"));
+    let path = std::path::PathBuf::from(format!("{ROOT}/tests/fixtures/models/tiny_lag.xml"));
+    Aircraft::from_xml_str(&xml, &path).unwrap()
+}
+
+/// With the dynamic FCS states on (`eom::jacobian_fcs`: the air-state lanes, then the
+/// filter states' lanes), the one pass gives the iteration's derivatives too: the tiny
+/// aircraft with a lag on its load-factor loop, off its kink, to [`IMPLICIT_AGREEMENT`]
+/// of each row's largest entry.
+#[test]
+fn the_one_pass_serves_the_fcs_states_too() {
+    let ac = tiny_with_load_factors_and_lag();
+    assert_eq!(ac.fcs_states().len(), 1, "the lag's state");
+    let ctx = Context::new(&ac).unwrap();
+    let mut c = ac.controls();
+    c.elevator = 0.01;
+    let mut x = [0.0; fq::eom::N_STATES];
+    x[0] = 60.0;
+    x[1] = 1.0;
+    x[2] = 3.0;
+    x[3] = 0.1;
+    x[11] = 1000.0;
+    // the lag away from its steady state
+    let z = [0.02];
+    let mut one = ac.workspace();
+    let mut iter = ac.workspace();
+    iter.iterate_tangent = true;
+    let (ja, fa) = fq::eom::jacobian_fcs(&ctx, &mut one, &x, &c, &z).unwrap();
+    assert_eq!(one.dual_passes(), 1, "implicit passes");
+    let (jb, fb) = fq::eom::jacobian_fcs(&ctx, &mut iter, &x, &c, &z).unwrap();
+    assert!(iter.dual_passes() >= 2, "iterated passes");
+    let all = |j: &fq::eom::Jacobian, f: &fq::eom::FcsJacobian| -> Vec<Vec<f64>> {
+        let mut r = rows(j);
+        for (i, rate) in f.rate_dx.iter().enumerate() {
+            let mut row = rate.to_vec();
+            row.extend_from_slice(&f.rate_du[i]);
+            row.extend_from_slice(&f.rate_dz[i]);
+            r.push(row);
+        }
+        r.extend((0..fq::eom::N_STATES).map(|i| f.dx_dz.iter().map(|c| c[i]).collect()));
+        r
+    };
+    assert_eq!(fa.rate0, fb.rate0, "the rates are the same pass's");
+    assert_ne!(fa.dx_dz[0][fq::eom::idx::Q], 0.0, "the lag moves q̇");
+    let e = worst_by_row(&all(&ja, &fa), &all(&jb, &fb));
+    println!("tiny with a lag: implicit against iterated {e:.2e} of a row's largest");
+    assert!(e <= IMPLICIT_AGREEMENT, "off by {e:.2e}");
+}
+
+/// Where the one pass cannot serve, the tangent iteration does, and gives what it gives
+/// when asked for (`Workspace::iterate_tangent`), to the bit: the tiny aircraft whose
+/// pitch trim reads |n_y| at a symmetric state (n_y = 0 exactly: a kink whose key is an
+/// acceleration, so each lane's branch depends on the fixed point's share of its
+/// tangent), and the same aircraft reading five accelerations (one more than there are
+/// lanes for, `fq::dual::ACCEL_LANES`). Off the kink, with two accelerations read, the
+/// one pass serves and agrees with the iteration to [`IMPLICIT_AGREEMENT`].
+#[test]
+fn the_tangent_iteration_serves_where_the_one_pass_cannot() {
+    let sym = {
+        let mut x = [0.0; fq::eom::N_STATES];
+        x[0] = 60.0;
+        x[2] = 3.0;
+        x[11] = 1000.0;
+        x
+    };
+    let mut asym = sym;
+    asym[1] = 1.0;
+    asym[3] = 0.1;
+    let two = tiny_with_load_factors(&[]);
+    let five = tiny_with_load_factors(&[
+        "accelerations/n-pilot-x-norm",
+        "accelerations/Nx",
+        "accelerations/Ny",
+    ]);
+    for (ac, x, one_pass, what) in [
+        (&two, sym, false, "|n_y| at n_y = 0"),
+        (&five, asym, false, "five accelerations read"),
+        (&two, asym, true, "|n_y| off its kink"),
+    ] {
+        let ctx = Context::new(ac).unwrap();
+        let mut c = ac.controls();
+        c.elevator = 0.01;
+        let mut ws = ac.workspace();
+        let mut iter = ac.workspace();
+        iter.iterate_tangent = true;
+        let a = jacobian(&ctx, &mut ws, &x, &c).expect("exact Jacobian");
+        let b = jacobian(&ctx, &mut iter, &x, &c).expect("iterated Jacobian");
+        assert!(iter.dual_passes() >= 2, "{what}: iterated passes");
+        if one_pass {
+            assert_eq!(ws.dual_passes(), 1, "{what}: passes");
+            let e = worst_by_row(&rows(&a), &rows(&b));
+            assert!(e <= IMPLICIT_AGREEMENT, "{what}: off by {e:.2e}");
+            assert_ne!(a.dx[idx_w_dot()], [0.0; fq::eom::N_STATES], "{what}: ∂ẇ/∂x");
+        } else {
+            assert_eq!(ws.dual_passes(), iter.dual_passes(), "{what}: passes");
+            assert_eq!(a, b, "{what}: the iteration's Jacobian");
+        }
+    }
+}
+
+fn idx_w_dot() -> usize {
+    fq::eom::idx::W
 }
 
 /// A statement that overwrites an input and reads an acceleration (the tiny aircraft's

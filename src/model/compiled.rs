@@ -947,7 +947,10 @@ impl Compiled {
     /// One evaluation on dual numbers: the forces and moments with their derivatives
     /// along the tangent lanes of `s` and of the controls (see [`crate::dual::lane`]).
     /// The values are [`Compiled::evaluate`]'s. An FCS that reads accelerations is
-    /// differentiated at its fixed point by iterating the tangent (the derivative of
+    /// differentiated at its fixed point in one pass with the accelerations on lanes of
+    /// their own and the implicit function theorem
+    /// ([`Compiled::fixed_point_tangent_implicit`]), or, where that cannot serve (or
+    /// [`Workspace::iterate_tangent`] asks), by iterating the tangent (the derivative of
     /// the converged iterate); `None` if that does not settle (the caller then takes
     /// finite differences).
     pub fn evaluate_dual(
@@ -994,6 +997,15 @@ impl Compiled {
                 throttle_d: Tangent::var(0.0, lane::THROTTLE),
             }
         };
+        if self.reads_accel
+            && steady.is_none()
+            && !self.back_reads
+            && !ws.iterate_tangent
+            && let Some(ev) = self.fixed_point_tangent_implicit(ws, s, &ctl, &acc_f, seed)
+        {
+            ws.dual_passes = 1;
+            return Some(ev);
+        }
         let mut dvalues = std::mem::take(&mut ws.dvalues);
         let mut dstack = std::mem::take(&mut ws.dstack);
         if self.reads_accel && steady.is_none() {
@@ -1021,10 +1033,12 @@ impl Compiled {
             let ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, false);
             ws.dvalues = dvalues;
             ws.dstack = dstack;
+            ws.dual_passes = 1;
             return Some(ev);
         }
         let mut acc = acc_f.map(Tangent::cst);
         let mut ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, false);
+        let mut passes = 1;
         let mut settled = !self.reads_accel;
         if self.reads_accel {
             let cut = self.cut_passes(&sc);
@@ -1068,6 +1082,7 @@ impl Compiled {
                 });
                 fed = x;
                 ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, cut);
+                passes += 1;
                 let now = tangents(&ev);
                 let mut diff: f64 = 0.0;
                 let mut size: f64 = 0.0;
@@ -1084,7 +1099,137 @@ impl Compiled {
         }
         ws.dvalues = dvalues;
         ws.dstack = dstack;
+        ws.dual_passes = passes;
         settled.then_some(ev)
+    }
+
+    /// [`Compiled::evaluate_dual`]'s derivative at the acceleration fixed point in one
+    /// pass: the accelerations the program reads are fed at their converged values
+    /// `acc_f` on lanes of their own ([`crate::dual::Wide`]), so that the pass gives the
+    /// accelerations' derivatives G_x along the [`Tangent`] lanes and G_a along their
+    /// own. The fixed point a = G(x, a) then has da/dx = (I − G_a)⁻¹·G_x (the implicit
+    /// function theorem), and every output y of the pass dy/dx = y_x + y_a·da/dx: what
+    /// the tangent passes of the iteration converge to, in one pass where they take three
+    /// (one whole and two cut, with an extrapolation between). `None`, for the iteration
+    /// to take over, when the program reads more accelerations than there are lanes for
+    /// ([`crate::dual::ACCEL_LANES`]), when I − G_a is singular, or when a kink at the
+    /// point moves with the accelerations ([`crate::dual::take_wide_coupled`]: there a
+    /// lane's branch depends on its total tangent, which this pass does not see); the
+    /// pass's kinks and jumps are then left out of the record.
+    fn fixed_point_tangent_implicit(
+        &self,
+        ws: &mut Workspace,
+        s: &AirState<Tangent>,
+        ctl: &Ctl<'_, Tangent>,
+        acc_f: &[f64; 9],
+        seed: Option<usize>,
+    ) -> Option<Evaluation<Tangent>> {
+        use crate::dual::{ACCEL_LANES, Wide};
+        use nalgebra::SMatrix;
+        let read = self.read_accelerations();
+        // the rows read, in order (one lane each)
+        let mut slots = [0usize; ACCEL_LANES];
+        let mut n = 0;
+        for i in (0..9).filter(|&i| read & (1 << i) != 0) {
+            if n == ACCEL_LANES {
+                return None;
+            }
+            slots[n] = i;
+            n += 1;
+        }
+        let rows = &slots[..n];
+        if rows.is_empty() {
+            return None;
+        }
+        let sw = s.map(Tangent::widen);
+        let ctlw = Ctl {
+            base: ctl.base,
+            elevator: ctl.elevator.widen(),
+            aileron: ctl.aileron.widen(),
+            rudder: ctl.rudder.widen(),
+            throttle_d: ctl.throttle_d.widen(),
+        };
+        let mut acc = acc_f.map(Wide::cst);
+        for (j, &i) in rows.iter().enumerate() {
+            acc[i] = Wide::var(acc_f[i], LANES + j);
+        }
+        let mut wvalues = std::mem::take(&mut ws.wvalues);
+        let mut wstack = std::mem::take(&mut ws.wstack);
+        // the f64 passes carry every value from one pass to the next: start where they
+        // ended, as the iteration does
+        wvalues.clear();
+        wvalues.extend(ws.values.iter().map(|&v| Wide::cst(v)));
+        let k = self.kin(&sw);
+        let before = crate::dual::take_record();
+        crate::dual::take_wide_coupled();
+        let ev = {
+            let mut sc = Scratch {
+                values: &mut wvalues,
+                stack: &mut wstack,
+                extra: &ws.extra,
+                height_agl: ws.height_agl,
+                diagnostics: false,
+                earth_rate: ws.earth_rate,
+                fcs: ws.fcs_on.then_some(ws.fcs_states.as_slice()),
+                fcs_seed: seed,
+            };
+            self.evaluate_once(&mut sc, &sw, &ctlw, &k, &acc, false)
+        };
+        let coupled = crate::dual::take_wide_coupled();
+        let mine = crate::dual::take_record();
+        crate::dual::merge_record(before);
+        let out = (|| {
+            if coupled {
+                return None;
+            }
+            let g = self.accelerations(&ev, &sw, ws.earth_rate);
+            // (I − G_a)·T = G_x on the read rows (the unused rows and columns of the
+            // fixed-size system an identity)
+            let mut a = SMatrix::<f64, ACCEL_LANES, ACCEL_LANES>::identity();
+            let mut b = SMatrix::<f64, ACCEL_LANES, LANES>::zeros();
+            for (r, &i) in rows.iter().enumerate() {
+                for c in 0..rows.len() {
+                    a[(r, c)] -= g[i].d[LANES + c];
+                }
+                for l in 0..LANES {
+                    b[(r, l)] = g[i].d[l];
+                }
+            }
+            let t = a.lu().solve(&b)?;
+            t.iter().all(|v| v.is_finite()).then_some(t)
+        })();
+        let result = out.map(|t| {
+            crate::dual::merge_record(mine);
+            let project = |y: Wide| Tangent {
+                v: y.v,
+                d: std::array::from_fn(|l| {
+                    let mut x = y.d[l];
+                    for j in 0..n {
+                        x += y.d[LANES + j] * t[(j, l)];
+                    }
+                    x
+                }),
+            };
+            if ws.fcs_on {
+                // what fcs_rates_dual reads
+                ws.dvalues.clear();
+                ws.dvalues.extend(wvalues.iter().map(|&y| project(y)));
+            }
+            Evaluation {
+                aero_force: ev.aero_force.map(project),
+                aero_moment: ev.aero_moment.map(project),
+                prop_force: ev.prop_force.map(project),
+                prop_moment: ev.prop_moment.map(project),
+                alpha: project(ev.alpha),
+                beta: project(ev.beta),
+                vt: project(ev.vt),
+                qbar: project(ev.qbar),
+                mach: project(ev.mach),
+            }
+        });
+        ws.wvalues = wvalues;
+        ws.wstack = wstack;
+        result
     }
 
     /// The accelerations the program reads (`In::Accel`), bit `i` for row `i` of

@@ -191,6 +191,25 @@ pub struct AirState<S = f64> {
 }
 
 impl<S: crate::dual::Scalar> AirState<S> {
+    /// Every scalar (the air's too) through `f`.
+    pub fn map<T>(&self, f: impl Fn(S) -> T) -> AirState<T> {
+        let a = &self.air;
+        AirState {
+            altitude: f(self.altitude),
+            uvw: self.uvw.map(&f),
+            pqr: self.pqr.map(&f),
+            alpha_dot: f(self.alpha_dot),
+            beta_dot: f(self.beta_dot),
+            euler: self.euler.map(&f),
+            air: crate::atmosphere::Air {
+                temperature: f(a.temperature),
+                pressure: f(a.pressure),
+                density: f(a.density),
+                sound_speed: f(a.sound_speed),
+                viscosity: f(a.viscosity),
+            },
+        }
+    }
     /// The values, without derivatives.
     pub fn re(&self) -> AirState {
         AirState {
@@ -328,6 +347,12 @@ pub struct Workspace {
     /// one state). With [`Workspace::steady`] the accelerations are its; without, the
     /// fixed point starts from them.
     pub steady_load: Option<SteadyLoad>,
+    /// On dual numbers, for a model whose FCS reads accelerations: differentiate the
+    /// acceleration fixed point by iterating its tangent passes (three passes, two of
+    /// them cut, with an extrapolation), not by the one pass with the accelerations on
+    /// lanes of their own and the implicit function theorem (the default, false; the
+    /// iteration also serves where that pass cannot). For cross-checks.
+    pub iterate_tangent: bool,
     /// On dual numbers: the tangents of the elevator, aileron, rudder and common throttle
     /// commands (their values are the controls'), in place of one lane each
     /// ([`crate::dual::lane`]); for directional derivatives
@@ -340,10 +365,26 @@ pub struct Workspace {
     /// Property values and stack of [`Aircraft::evaluate_dual`] (sized on first use).
     dvalues: Vec<crate::dual::Tangent>,
     dstack: Vec<crate::dual::Tangent>,
+    /// The same for the one pass on [`crate::dual::Wide`] numbers that differentiates an
+    /// acceleration fixed point.
+    wvalues: Vec<crate::dual::Wide>,
+    wstack: Vec<crate::dual::Wide>,
     /// The last evaluation, when it solved the fixed point of an FCS that reads
     /// accelerations: an evaluation of the same inputs gives it again without the passes
     /// (valid while [`Workspace::values`] hold its passes; every evaluation replaces it).
     fixed_point_memo: Option<Box<compiled::FixedPointMemo>>,
+    /// Passes of the model the last [`Aircraft::evaluate_dual`] made on dual numbers.
+    dual_passes: usize,
+}
+
+impl Workspace {
+    /// How many passes of the model on dual numbers the last [`Aircraft::evaluate_dual`]
+    /// in this workspace made: one, unless it differentiated an acceleration fixed point
+    /// by iterating ([`Workspace::iterate_tangent`], or where the one implicit pass
+    /// cannot serve).
+    pub fn dual_passes(&self) -> usize {
+        self.dual_passes
+    }
 }
 
 impl Aircraft {
@@ -384,12 +425,16 @@ impl Aircraft {
             fcs_seed: None,
             steady: false,
             steady_load: None,
+            iterate_tangent: false,
             control_tangents: None,
             extra: Vec::new(),
             stack: Vec::with_capacity(self.model.max_depth + 8),
             dvalues: Vec::new(),
             dstack: Vec::new(),
+            wvalues: Vec::new(),
+            wstack: Vec::new(),
             fixed_point_memo: None,
+            dual_passes: 0,
         }
     }
     /// Neutral controls sized for this model's engines (every engine running, throttle 0).
