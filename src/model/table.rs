@@ -128,6 +128,87 @@ fn cell_off_breakpoints(x: &[f64], k: f64) -> Option<(usize, f64, f64)> {
     Some((i, f, if span > 0.0 { 1.0 / span } else { 0.0 }))
 }
 
+/// A cell on one side of a key: its index, the key's fraction in it and the fraction's
+/// derivative ([`Table::grad_side`]).
+type SideCell = (usize, f64, f64);
+
+/// One axis of a key on (or near) a breakpoint, from one search: the cell and fraction
+/// [`segment`] gives for the value, and the cell, fraction and fraction's derivative that
+/// [`Table::grad_side`] takes on each side (left, then right) of the key as [`snap`] moves
+/// it, the same numbers bit for bit. `x` is strictly increasing.
+#[inline]
+#[allow(clippy::float_cmp)] // a key equal to the last breakpoint is the case
+fn axis_sides(x: &[f64], k: f64) -> ((usize, f64), [SideCell; 2]) {
+    let n = x.len();
+    if n < 2 || k.is_nan() {
+        return (segment(x, k), [(0, 0.0, 0.0); 2]);
+    }
+    // x.partition_point(|&b| b < k)
+    let j = if k <= x[0] {
+        0
+    } else if k > x[n - 1] {
+        n
+    } else if k == x[n - 1] {
+        n - 1
+    } else {
+        first_at_or_above(x, k)
+    };
+    let value = if k <= x[0] {
+        (0, 0.0)
+    } else if k >= x[n - 1] {
+        (n - 2, 1.0)
+    } else {
+        let x0 = x[j - 1];
+        let span = x[j] - x0;
+        let f = if span > 0.0 {
+            ((k - x0) / span).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (j - 1, f)
+    };
+    // snap: the key as the breakpoint it is within BREAKPOINT_SNAP of, with the
+    // partition points of b < ks and b <= ks
+    let jj = j.min(n - 1);
+    let mut snapped = None;
+    for i in [jj.saturating_sub(1), jj] {
+        let lo = x[i.saturating_sub(1)];
+        let hi = x[(i + 1).min(n - 1)];
+        if (k - x[i]).abs() <= BREAKPOINT_SNAP * (hi - lo) {
+            snapped = Some(i);
+            break;
+        }
+    }
+    // (unsnapped, the key is no breakpoint: both partition points are j)
+    let (ks, lt, le) = match snapped {
+        Some(m) => (x[m], m, m + 1),
+        None => (k, j, j),
+    };
+    let side = |right: bool| -> SideCell {
+        let inside = if right {
+            ks >= x[0] && ks < x[n - 1]
+        } else {
+            ks > x[0] && ks <= x[n - 1]
+        };
+        if !inside {
+            // segment(x, ks) outside the open range
+            return if ks <= x[0] {
+                (0, 0.0, 0.0)
+            } else {
+                (n - 2, 1.0, 0.0)
+            };
+        }
+        let i = if right { le } else { lt }.saturating_sub(1).min(n - 2);
+        let span = x[i + 1] - x[i];
+        if span > 0.0 {
+            (i, ((ks - x[i]) / span).clamp(0.0, 1.0), 1.0 / span)
+        } else {
+            (i, 0.0, 0.0)
+        }
+    };
+    (value, [side(false), side(true)])
+}
+
 /// The value and the slopes (along the row key, then the column key) of a 2-D table
 /// `z` (`nr` rows, `nc` columns, row-major) in one cell: `(index, fraction, fraction's
 /// derivative)` on each axis, index 0 on a single-breakpoint axis. [`Table::lookup`]'s
@@ -264,6 +345,53 @@ impl Table {
         }
     }
 
+    /// [`Table::lookup`] and [`Table::grad_side`] on both sides (`left`, `right`), the
+    /// same numbers bit for bit, with one search per axis: for a 1-D or 2-D table (`None`
+    /// for the others, whose caller takes the three calls).
+    #[inline(never)] // the breakpoint path: kept out of the interpreter's loop
+    fn value_sides(&self, keys: &[f64], left: &mut [f64], right: &mut [f64]) -> Option<f64> {
+        let key = |i: usize| keys.get(i).copied().unwrap_or(0.0);
+        left.iter_mut().for_each(|g| *g = 0.0);
+        right.iter_mut().for_each(|g| *g = 0.0);
+        match self {
+            Table::D1 { x, y } => {
+                if x.len() == 1 {
+                    return Some(y[0]);
+                }
+                let ((i, f), sides) = axis_sides(x, key(0));
+                for (g, (s, _, df)) in [left.get_mut(0), right.get_mut(0)].into_iter().zip(sides) {
+                    if let Some(g) = g {
+                        *g = (y[s + 1] - y[s]) * df;
+                    }
+                }
+                Some(y[i] + f * (y[i + 1] - y[i]))
+            }
+            Table::D2 { rows, cols, z } => {
+                let (nr, nc) = (rows.len(), cols.len());
+                let none = ((0, 0.0), [(0, 0.0, 0.0); 2]);
+                let (cv, cs) = if nc > 1 {
+                    axis_sides(cols, key(1))
+                } else {
+                    none
+                };
+                let (rv, rs) = if nr > 1 {
+                    axis_sides(rows, key(0))
+                } else {
+                    none
+                };
+                let (v, _) = bilinear(z, nr, nc, (rv.0, rv.1, 0.0), (cv.0, cv.1, 0.0));
+                for (g, side) in [left, right].into_iter().zip(0..2) {
+                    let (_, g2) = bilinear(z, nr, nc, rs[side], cs[side]);
+                    for (a, b) in g.iter_mut().zip(g2) {
+                        *a = b;
+                    }
+                }
+                Some(v)
+            }
+            Table::Nd { .. } | Table::Scattered(_) => None,
+        }
+    }
+
     /// The one-sided gradient: from below (`right` false: the cell whose upper
     /// breakpoint a key equal to a breakpoint is) or from above.
     fn grad_side(&self, keys: &[f64], grad: &mut [f64], right: bool) {
@@ -373,8 +501,14 @@ impl Table {
             if let Some(v) = self.value_grad_off_breakpoints(&k[..n], &mut g[..n]) {
                 return S::chain_n(v, &g[..n], &keys[..n]);
             }
-            self.grad_side(&k[..n], &mut g[..n], false);
-            self.grad_side(&k[..n], &mut right[..n], true);
+            let v = match self.value_sides(&k[..n], &mut g[..n], &mut right[..n]) {
+                Some(v) => v,
+                None => {
+                    self.grad_side(&k[..n], &mut g[..n], false);
+                    self.grad_side(&k[..n], &mut right[..n], true);
+                    self.lookup(&k[..n])
+                }
+            };
             let mut kink = false;
             for i in 0..n {
                 // on a breakpoint where the slope jumps: a kink
@@ -383,7 +517,6 @@ impl Table {
                     kink = true;
                 }
             }
-            let v = self.lookup(&k[..n]);
             if kink {
                 // the mean slopes, or one-sidedly each lane's side (crate::dual::OneSided)
                 S::chain_n_sided(v, &g[..n], &right[..n], &keys[..n])
@@ -626,6 +759,62 @@ mod tests {
             };
             proptest::prop_assume!(k > x[0] && k < x[n - 1]);
             proptest::prop_assert_eq!(first_at_or_above(&x, k), x.partition_point(|&b| b < k));
+        }
+    }
+
+    // The two-sided path of a dual look-up on a breakpoint (`Table::value_sides`, one
+    // search per axis) gives `Table::lookup`'s value and `Table::grad_side`'s slopes on
+    // both sides, bit for bit: random 1-D and 2-D tables, keys on breakpoints, within the
+    // snap distance of one, between them and beyond the ends.
+    proptest::proptest! {
+        #[test]
+        fn the_two_sided_path_is_the_three_calls_bit_for_bit(
+            steps in proptest::collection::vec(1e-3..10.0f64, 1..12),
+            csteps in proptest::collection::vec(1e-3..10.0f64, 0..6),
+            x0 in -20.0..20.0f64,
+            vals in proptest::collection::vec(-100.0..100.0f64, 91),
+            picks in proptest::collection::vec((0usize..13, 0usize..5, -1.0..2.0f64), 2),
+        ) {
+            let axis = |x0: f64, steps: &[f64]| {
+                let mut x = vec![x0];
+                for d in steps {
+                    x.push(x[x.len() - 1] + d);
+                }
+                x
+            };
+            let rows = axis(x0, &steps);
+            let cols = axis(-x0, &csteps);
+            // a key on, near, between or beyond the breakpoints
+            let key = |x: &[f64], (i, how, t): (usize, usize, f64)| {
+                let b = x[i.min(x.len() - 1)];
+                let w = x[x.len() - 1] - x[0];
+                match how {
+                    0 => b,
+                    1 => b + 1e-12 * w.max(1.0),
+                    2 => b - 1e-12 * w.max(1.0),
+                    3 => x[0] + t * w,
+                    _ => x[0] - 1.0 - t,
+                }
+            };
+            let d1 = Table::D1 { x: rows.clone(), y: vals[..rows.len()].to_vec() };
+            let d2 = Table::D2 {
+                rows: rows.clone(),
+                cols: cols.clone(),
+                z: vals[..rows.len() * cols.len()].to_vec(),
+            };
+            let keys = [key(&rows, picks[0]), key(&cols, picks[1])];
+            for (tb, n) in [(&d1, 1), (&d2, 2)] {
+                let (mut l, mut r) = ([0.0; 2], [0.0; 2]);
+                let v = tb.value_sides(&keys[..n], &mut l[..n], &mut r[..n]).unwrap();
+                let (mut l0, mut r0) = ([0.0; 2], [0.0; 2]);
+                tb.grad_side(&keys[..n], &mut l0[..n], false);
+                tb.grad_side(&keys[..n], &mut r0[..n], true);
+                proptest::prop_assert_eq!(v.to_bits(), tb.lookup(&keys[..n]).to_bits());
+                for i in 0..n {
+                    proptest::prop_assert_eq!(l[i].to_bits(), l0[i].to_bits(), "left {}", i);
+                    proptest::prop_assert_eq!(r[i].to_bits(), r0[i].to_bits(), "right {}", i);
+                }
+            }
         }
     }
 
