@@ -514,22 +514,28 @@ fn lu_solve(lu: &nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>, rhs: &mut DMat
     lu.p().permute_rows(rhs);
     let (l, u) = (lu.l(), lu.u());
     let (l, u) = (l.as_slice(), u.as_slice());
-    for b in rhs.as_mut_slice().chunks_exact_mut(n) {
-        for i in 0..n - 1 {
+    // each column's operations in nalgebra's order; the columns taken in turn at each
+    // step, so that their divisions (independent of one another) overlap where one
+    // column's are a chain
+    let data = rhs.as_mut_slice();
+    for i in 0..n - 1 {
+        let li = &l[i * n..(i + 1) * n];
+        for b in data.chunks_exact_mut(n) {
             let coeff = b[i];
-            let li = &l[i * n..(i + 1) * n];
             for j in i + 1..n {
                 b[j] += -coeff * li[j];
             }
         }
-        for i in (0..n).rev() {
-            let diag = u[i * n + i];
-            if diag == 0.0 {
-                return false;
-            }
+    }
+    for i in (0..n).rev() {
+        let diag = u[i * n + i];
+        if diag == 0.0 {
+            return false;
+        }
+        let ui = &u[i * n..i * n + i];
+        for b in data.chunks_exact_mut(n) {
             let coeff = b[i] / diag;
             b[i] = coeff;
-            let ui = &u[i * n..i * n + i];
             for j in 0..i {
                 b[j] += -coeff * ui[j];
             }
@@ -1335,4 +1341,42 @@ fn lateral_forms(full: &StateSpace, x0: &StateVec, vt: f64) -> (StateSpace, Stat
         "lateral_stability",
     );
     (body, stab)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// [`lu_solve`] gives nalgebra's `LU::solve_mut`, bit for bit: a 12 × 12 matrix of
+    /// the implicit form's shape (the identity with two dense rows, as E is) and a full
+    /// one, with a right-hand side of 40 columns, entries from a fixed pseudo-random
+    /// sequence.
+    #[test]
+    fn the_solve_is_nalgebras_bit_for_bit() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let n = 12;
+        let mut shaped = DMatrix::identity(n, n);
+        for j in 0..n {
+            shaped[(1, j)] += 0.3 * next();
+            shaped[(2, j)] += 0.3 * next();
+        }
+        let full = DMatrix::from_fn(n, n, |i, j| next() + if i == j { 4.0 } else { 0.0 });
+        for m in [shaped, full] {
+            let lu = m.lu();
+            let rhs = DMatrix::from_fn(n, 40, |_, _| next());
+            let mut ours = rhs.clone();
+            assert!(lu_solve(&lu, &mut ours));
+            let mut theirs = rhs.clone();
+            assert!(lu.solve_mut(&mut theirs));
+            for (a, b) in ours.iter().zip(theirs.iter()) {
+                assert_eq!(a.to_bits(), b.to_bits());
+            }
+        }
+    }
 }
