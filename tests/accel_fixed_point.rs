@@ -37,6 +37,16 @@ fn same_both_ways(ctx: &Context, x: &fq::eom::StateVec, c: &fq::model::Controls,
     assert_eq!(ja, jb, "{what}: iterated exact Jacobian");
 }
 
+/// The f16 at the benchmark point (scripts/bench_vs_jsbsim) and a transonic one; the
+/// Camel (its cut is in the program after the engines) at a fleet-ladder point.
+fn fixed_point_cases() -> [(&'static str, f64, SpeedSpec); 3] {
+    [
+        ("f16", 20_000.0 * FT, SpeedSpec::Mach(0.70)),
+        ("f16", 30_000.0 * FT, SpeedSpec::Mach(0.85)),
+        ("Camel", 3_000.0 * FT, SpeedSpec::Cas(70.0 * fq::units::KT)),
+    ]
+}
+
 #[test]
 #[cfg_attr(
     fq_no_jsbsim,
@@ -46,13 +56,7 @@ fn cut_fixed_point_passes_equal_whole_ones_to_the_bit() {
     let Some(root) = common::jsbsim_root_or_skip("accel_fixed_point") else {
         return;
     };
-    // the f16 at the benchmark point (scripts/bench_vs_jsbsim) and a transonic one; the
-    // Camel (its cut is in the program after the engines) at a fleet-ladder point
-    let cases = [
-        ("f16", 20_000.0 * FT, SpeedSpec::Mach(0.70)),
-        ("f16", 30_000.0 * FT, SpeedSpec::Mach(0.85)),
-        ("Camel", 3_000.0 * FT, SpeedSpec::Cas(70.0 * fq::units::KT)),
-    ];
+    let cases = fixed_point_cases();
     for (name, h, speed) in cases {
         let ac = Aircraft::load(&root.join(format!("aircraft/{name}/{name}.xml"))).unwrap();
         let whole = ac.program_sizes();
@@ -399,11 +403,7 @@ fn the_one_pass_fixed_point_tangent_is_the_iterated_one() {
     let Some(root) = common::jsbsim_root_or_skip("accel_fixed_point") else {
         return;
     };
-    let cases = [
-        ("f16", 20_000.0 * FT, SpeedSpec::Mach(0.70)),
-        ("f16", 30_000.0 * FT, SpeedSpec::Mach(0.85)),
-        ("Camel", 3_000.0 * FT, SpeedSpec::Cas(70.0 * fq::units::KT)),
-    ];
+    let cases = fixed_point_cases();
     let mut worst = 0.0f64;
     for (name, h, speed) in cases {
         let ac = Aircraft::load(&root.join(format!("aircraft/{name}/{name}.xml"))).unwrap();

@@ -485,6 +485,28 @@ struct Scratch<'a, S> {
     fcs_seed: Option<usize>,
 }
 
+impl<'a, S> Scratch<'a, S> {
+    /// The scratch of a pass on dual numbers: `values` and `stack` taken out of `ws`, its
+    /// settings, no diagnostics, and `seed` the first filter state on a lane.
+    fn dual(
+        ws: &'a Workspace,
+        values: &'a mut Vec<S>,
+        stack: &'a mut Vec<S>,
+        seed: Option<usize>,
+    ) -> Self {
+        Scratch {
+            values,
+            stack,
+            extra: &ws.extra,
+            height_agl: ws.height_agl,
+            diagnostics: false,
+            earth_rate: ws.earth_rate,
+            fcs: ws.fcs_on.then_some(ws.fcs_states.as_slice()),
+            fcs_seed: seed,
+        }
+    }
+}
+
 /// Passes of the tangent fixed point of an FCS that reads accelerations before the
 /// exact derivative gives up (and the caller falls back to finite differences).
 const TANGENT_FIXED_POINT_PASSES: usize = 200;
@@ -1017,16 +1039,7 @@ impl Compiled {
             self.start(&mut dvalues);
         }
         let k = self.kin(s);
-        let mut sc = Scratch {
-            values: &mut dvalues,
-            stack: &mut dstack,
-            extra: &ws.extra,
-            height_agl: ws.height_agl,
-            diagnostics: false,
-            earth_rate: ws.earth_rate,
-            fcs: ws.fcs_on.then_some(ws.fcs_states.as_slice()),
-            fcs_seed: seed,
-        };
+        let mut sc = Scratch::dual(ws, &mut dvalues, &mut dstack, seed);
         if let Some(load) = steady {
             // a steady state: the accelerations are the load's (with its tangents), one pass
             let acc = self.accelerations_of(load.force, load.moment, s, sc.earth_rate);
@@ -1163,16 +1176,7 @@ impl Compiled {
         let before = crate::dual::take_record();
         crate::dual::take_wide_coupled();
         let ev = {
-            let mut sc = Scratch {
-                values: &mut wvalues,
-                stack: &mut wstack,
-                extra: &ws.extra,
-                height_agl: ws.height_agl,
-                diagnostics: false,
-                earth_rate: ws.earth_rate,
-                fcs: ws.fcs_on.then_some(ws.fcs_states.as_slice()),
-                fcs_seed: seed,
-            };
+            let mut sc = Scratch::dual(ws, &mut wvalues, &mut wstack, seed);
             self.evaluate_once(&mut sc, &sw, &ctlw, &k, &acc, false)
         };
         let coupled = crate::dual::take_wide_coupled();
