@@ -468,6 +468,12 @@ fn the_one_pass_fixed_point_tangent_is_the_iterated_one() {
 /// 1e-3·n_z·|n_y| (a kink at n_y = 0, on the accelerations' own lanes), plus 1e-6 of each
 /// of `more` (further accelerations read).
 fn tiny_with_load_factors(more: &[&str]) -> Aircraft {
+    let path = std::path::PathBuf::from(format!("{ROOT}/tests/fixtures/models/tiny_ny.xml"));
+    Aircraft::from_xml_str(&tiny_load_factor_xml(more), &path).unwrap()
+}
+
+/// The XML of [`tiny_with_load_factors`].
+fn tiny_load_factor_xml(more: &[&str]) -> String {
     let extra: String = more
         .iter()
         .map(|p| format!("<product><value>1e-6</value><property>{p}</property></product>"))
@@ -490,41 +496,44 @@ fn tiny_with_load_factors(more: &[&str]) -> Aircraft {
             1,
         );
     assert!(xml.contains("load factor trim"));
-    let path = std::path::PathBuf::from(format!("{ROOT}/tests/fixtures/models/tiny_ny.xml"));
-    Aircraft::from_xml_str(&xml, &path).unwrap()
+    xml
 }
 
 /// [`tiny_with_load_factors`] (reading n_z and |n_y|) with a first-order lag (10 rad/s)
 /// between its pitch-trim sum and its elevator: a dynamic FCS state on the load-factor
 /// loop.
 fn tiny_with_load_factors_and_lag() -> Aircraft {
-    let xml = std::fs::read_to_string(format!("{ROOT}/tests/fixtures/models/tiny.xml"))
-        .unwrap()
-        .replacen(
-            r#"<channel name="Pitch">"#,
-            r#"<channel name="Pitch">
-      <fcs_function name="load factor trim">
-        <function><product><value>1e-3</value>
-          <property>accelerations/n-pilot-z-norm</property>
-          <abs><property>accelerations/n-pilot-y-norm</property></abs></product></function>
-        <output>fcs/pitch-trim-cmd-norm</output>
-      </fcs_function>"#,
-            1,
-        )
-        .replacen(
-            r#"<aerosurface_scale name="Elevator Control">
+    let xml = tiny_load_factor_xml(&[]).replacen(
+        r#"<aerosurface_scale name="Elevator Control">
         <input>fcs/pitch-trim-sum</input>"#,
-            r#"<lag_filter name="elevator lag">
+        r#"<lag_filter name="elevator lag">
         <input>fcs/pitch-trim-sum</input>
         <c1>10</c1>
       </lag_filter>
       <aerosurface_scale name="Elevator Control">
         <input>fcs/elevator-lag</input>"#,
-            1,
-        );
-    assert!(xml.contains("elevator lag") && xml.contains("load factor trim"));
+        1,
+    );
+    assert!(xml.contains("elevator lag"));
     let path = std::path::PathBuf::from(format!("{ROOT}/tests/fixtures/models/tiny_lag.xml"));
     Aircraft::from_xml_str(&xml, &path).unwrap()
+}
+
+/// A state of the tiny aircraft at 1000 m, 60 m/s forward and 3 m/s down: symmetric
+/// (n_y = 0 exactly), or `off` it with 1 m/s of side velocity and a roll rate of 0.1
+/// rad/s; and its controls with the elevator at 0.01.
+fn tiny_state(ac: &Aircraft, off: bool) -> (fq::eom::StateVec, fq::model::Controls) {
+    let mut x = [0.0; fq::eom::N_STATES];
+    x[fq::eom::idx::U] = 60.0;
+    x[fq::eom::idx::W] = 3.0;
+    x[fq::eom::idx::H] = 1000.0;
+    if off {
+        x[fq::eom::idx::V] = 1.0;
+        x[fq::eom::idx::P] = 0.1;
+    }
+    let mut c = ac.controls();
+    c.elevator = 0.01;
+    (x, c)
 }
 
 /// With the dynamic FCS states on (`eom::jacobian_fcs`: the air-state lanes, then the
@@ -536,14 +545,7 @@ fn the_one_pass_serves_the_fcs_states_too() {
     let ac = tiny_with_load_factors_and_lag();
     assert_eq!(ac.fcs_states().len(), 1, "the lag's state");
     let ctx = Context::new(&ac).unwrap();
-    let mut c = ac.controls();
-    c.elevator = 0.01;
-    let mut x = [0.0; fq::eom::N_STATES];
-    x[0] = 60.0;
-    x[1] = 1.0;
-    x[2] = 3.0;
-    x[3] = 0.1;
-    x[11] = 1000.0;
+    let (x, c) = tiny_state(&ac, true);
     // the lag away from its steady state
     let z = [0.02];
     let mut one = ac.workspace();
@@ -580,30 +582,19 @@ fn the_one_pass_serves_the_fcs_states_too() {
 /// one pass serves and agrees with the iteration to [`IMPLICIT_AGREEMENT`].
 #[test]
 fn the_tangent_iteration_serves_where_the_one_pass_cannot() {
-    let sym = {
-        let mut x = [0.0; fq::eom::N_STATES];
-        x[0] = 60.0;
-        x[2] = 3.0;
-        x[11] = 1000.0;
-        x
-    };
-    let mut asym = sym;
-    asym[1] = 1.0;
-    asym[3] = 0.1;
     let two = tiny_with_load_factors(&[]);
     let five = tiny_with_load_factors(&[
         "accelerations/n-pilot-x-norm",
         "accelerations/Nx",
         "accelerations/Ny",
     ]);
-    for (ac, x, one_pass, what) in [
-        (&two, sym, false, "|n_y| at n_y = 0"),
-        (&five, asym, false, "five accelerations read"),
-        (&two, asym, true, "|n_y| off its kink"),
+    for (ac, off, one_pass, what) in [
+        (&two, false, false, "|n_y| at n_y = 0"),
+        (&five, true, false, "five accelerations read"),
+        (&two, true, true, "|n_y| off its kink"),
     ] {
         let ctx = Context::new(ac).unwrap();
-        let mut c = ac.controls();
-        c.elevator = 0.01;
+        let (x, c) = tiny_state(ac, off);
         let mut ws = ac.workspace();
         let mut iter = ac.workspace();
         iter.iterate_tangent = true;
@@ -614,16 +605,16 @@ fn the_tangent_iteration_serves_where_the_one_pass_cannot() {
             assert_eq!(ws.dual_passes(), 1, "{what}: passes");
             let e = worst_by_row(&rows(&a), &rows(&b));
             assert!(e <= IMPLICIT_AGREEMENT, "{what}: off by {e:.2e}");
-            assert_ne!(a.dx[idx_w_dot()], [0.0; fq::eom::N_STATES], "{what}: ∂ẇ/∂x");
+            assert_ne!(
+                a.dx[fq::eom::idx::W],
+                [0.0; fq::eom::N_STATES],
+                "{what}: ∂ẇ/∂x"
+            );
         } else {
             assert_eq!(ws.dual_passes(), iter.dual_passes(), "{what}: passes");
             assert_eq!(a, b, "{what}: the iteration's Jacobian");
         }
     }
-}
-
-fn idx_w_dot() -> usize {
-    fq::eom::idx::W
 }
 
 /// A statement that overwrites an input and reads an acceleration (the tiny aircraft's
@@ -637,16 +628,8 @@ fn idx_w_dot() -> usize {
 fn an_input_overwritten_from_an_acceleration_reruns_its_readers() {
     let ac = tiny_with_load_factors(&[]);
     let ctx = Context::new(&ac).unwrap();
-    let mut c = ac.controls();
-    c.elevator = 0.01;
-    let mut x = [0.0; fq::eom::N_STATES];
-    x[0] = 60.0;
-    x[2] = 3.0;
-    x[11] = 1000.0;
-    let mut off = x;
-    off[1] = 1.0;
-    off[3] = 0.1;
-    for x in [x, off] {
+    for off in [false, true] {
+        let (x, c) = tiny_state(&ac, off);
         same_both_ways(
             &ctx,
             &x,
