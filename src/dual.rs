@@ -108,6 +108,14 @@ pub trait Scalar:
     /// Record that the evaluation met a kink or jump at `self`'s value: the lanes along
     /// which `self` moves are not differentiable there ([`take_kinks`]).
     fn mark_kink(self) {}
+    /// [`Scalar::mark_kink`] for a kink whose result is the same whichever side each lane
+    /// takes (a switch between branches equal in value and in every tangent): on
+    /// [`Wide`] numbers a key that moves along the further lanes is kept whole
+    /// ([`drain_wide_kinks`]) for the caller to record once it knows those lanes' share
+    /// ([`record_kink_tangent`]), and is no coupling ([`take_wide_coupled`]).
+    fn mark_kink_linear(self) {
+        self.mark_kink();
+    }
     /// Record that the evaluation met a jump (a discontinuity) at `self`'s value: a kink
     /// for [`take_kinks`], and for [`take_jumps`] a lane no one-sided derivative serves.
     fn mark_jump(self) {
@@ -330,11 +338,46 @@ thread_local! {
     static KINK_KEYS: std::cell::RefCell<KinkKeys> =
         const { std::cell::RefCell::new(KinkKeys { keys: Vec::new(), complete: true }) };
     static WIDE_COUPLED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    static WIDE_KINKS: std::cell::RefCell<Vec<[f64; WIDE_LANES]>> =
+        const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Whether two tangents are equal on every lane (as numbers: 0 and -0 alike, NaN unlike).
+#[allow(clippy::float_cmp)] // the same tangent, not a nearby one
+fn same_lanes<const N: usize>(a: &[f64; N], b: &[f64; N]) -> bool {
+    a.iter().zip(b).all(|(x, y)| x == y)
+}
+
+/// Hand each key [`Scalar::mark_kink_linear`] kept whole since the last call to `f`, and
+/// forget them.
+pub fn drain_wide_kinks(mut f: impl FnMut(&[f64; WIDE_LANES])) {
+    WIDE_KINKS.with(|c| {
+        let mut k = c.borrow_mut();
+        for t in k.iter() {
+            f(t);
+        }
+        k.clear();
+    });
+}
+
+/// Record a kink whose key has the [`Tangent`] lanes `t` (as [`Scalar::mark_kink`] on a
+/// [`Tangent`] of those lanes): for a key [`drain_wide_kinks`] handed over, with the
+/// further lanes' share added.
+pub fn record_kink_tangent(t: &[f64; LANES]) {
+    let m = t
+        .iter()
+        .enumerate()
+        .fold(0u32, |m, (i, &x)| if x != 0.0 { m | 1 << i } else { m });
+    if m != 0 {
+        KINKS.with(|c| c.set(c.get() | m));
+        record_kink_key(t);
+    }
 }
 
 /// Whether an evaluation on [`Wide`] numbers on this thread met, since the last call, a
-/// kink or jump whose key moves along a lane past the [`Tangent`] ones, or a switch on its
-/// kink whose branches differ along one; and reset. Where none did, each [`Tangent`]
+/// kink or jump whose key moves along a lane past the [`Tangent`] ones (but for a switch
+/// whose branches are equal in every tangent: [`Scalar::mark_kink_linear`]), or a switch
+/// on its kink whose branches differ along one; and reset. Where none did, each [`Tangent`]
 /// lane's branches are those its total tangent (with the further lanes' share added)
 /// takes.
 pub fn take_wide_coupled() -> bool {
@@ -860,6 +903,25 @@ impl<const N: usize> Scalar for Dual<N> {
             record_kink_key(&self.d[..LANES]);
         }
     }
+    fn mark_kink_linear(self) {
+        if N == WIDE_LANES && self.d.iter().skip(LANES).any(|&x| x != 0.0) {
+            WIDE_KINKS.with(|c| {
+                let mut k = c.borrow_mut();
+                let mut t = [0.0; WIDE_LANES];
+                t.copy_from_slice(&self.d[..WIDE_LANES]);
+                if k.contains(&t) {
+                    // (met again)
+                } else if k.len() < KEPT_KINK_KEYS {
+                    k.push(t);
+                } else {
+                    // past the keys kept: the caller cannot record it, so it falls back
+                    WIDE_COUPLED.with(|w| w.set(true));
+                }
+            });
+            return;
+        }
+        self.mark_kink();
+    }
     fn mark_jump(self) {
         self.mark_kink();
         let m = self.moving_lanes();
@@ -890,7 +952,12 @@ impl<const N: usize> Scalar for Dual<N> {
         if !one_sided() {
             return sel.mean_tangent(other, along);
         }
-        along.mark_kink();
+        // branches equal in every tangent: the same result whichever each lane takes
+        if same_lanes(&b.d, &c.d) {
+            along.mark_kink_linear();
+        } else {
+            along.mark_kink();
+        }
         Dual {
             v: sel.v,
             d: std::array::from_fn(|i| {
@@ -906,7 +973,12 @@ impl<const N: usize> Scalar for Dual<N> {
         }
     }
     fn mean_tangent(self, o: Self, along: Self) -> Self {
-        along.mark_kink();
+        // branches equal in every tangent: the mean is either, on every lane
+        if same_lanes(&self.d, &o.d) {
+            along.mark_kink_linear();
+        } else {
+            along.mark_kink();
+        }
         if N > LANES {
             let diff = self - o;
             note_wide(&diff.d);
@@ -1076,6 +1148,41 @@ mod tests {
         );
         let _ = Wide::var(1.0, LANES).abs();
         assert!(!take_wide_coupled(), "|a| off its kink");
+        take_kinks();
+        // a switch between branches equal in every tangent, its key moving along a
+        // further lane: the same result on either branch, so no coupling; its key is kept
+        // whole for the caller, not recorded on the Tangent lanes
+        drain_wide_kinks(|_| {});
+        let key = on(6) * 2.0 + on(LANES) * 0.5;
+        let same = on(4) + on(LANES + 1);
+        let out = Wide::switch_sided(same, same, true, key, true, false);
+        assert_eq!(out, same, "either branch");
+        let _ = same.mean_tangent(same, key);
+        let one_sided = {
+            let _g = OneSided::on();
+            Wide::switch_sided(same, same, false, key, true, false)
+        };
+        assert_eq!(one_sided, same, "either branch, one-sidedly");
+        assert!(!take_wide_coupled(), "a switch between equal branches");
+        assert_eq!(take_kinks(), 0, "nothing recorded on the Tangent lanes");
+        let mut kept = Vec::new();
+        drain_wide_kinks(|k| kept.push(*k));
+        assert_eq!(kept.len(), 1, "one key (the same key met three times)");
+        assert_eq!((kept[0][6], kept[0][LANES]), (2.0, 0.5), "the key whole");
+        // the caller records it with the further lane's share: lane 6 and, through the
+        // further lane's dependence on lane 1, lane 1
+        let mut t = [0.0; LANES];
+        t[6] = kept[0][6];
+        t[1] = kept[0][LANES] * 3.0;
+        record_kink_tangent(&t);
+        assert_eq!(take_kinks(), (1 << 6) | (1 << 1), "the total key's lanes");
+        // branches that differ: a coupling as before
+        let _ = Wide::switch_sided(same, on(4), true, key, true, false);
+        assert!(
+            take_wide_coupled(),
+            "a switch whose branches differ, key on lane {LANES}"
+        );
+        drain_wide_kinks(|_| {});
         take_kinks();
     }
 }

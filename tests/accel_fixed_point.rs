@@ -428,7 +428,19 @@ fn the_one_pass_fixed_point_tangent_is_the_iterated_one() {
                 iter.dual_passes()
             );
             assert_eq!(a.f0, b.f0, "{what}: the values are the same pass's");
-            assert_eq!(a.kinked, b.kinked, "{what}: kinked lanes");
+            // the one pass records each kink once, with its key's total tangent; the
+            // iteration records the keys of every pass it makes, the first one's (without
+            // the accelerations' share) and the extrapolated last one's, whose lanes carry
+            // the rounding of that share: at the f16's trim (exactly symmetric) its record
+            // adds q, θ, elevator and throttle through the yaw loop's key, from the n_y
+            // share's 1e-21 on those lanes, where the one pass's key is zero
+            assert_eq!(
+                a.kinked & !b.kinked,
+                0,
+                "{what}: kinked lanes {:b} {:b}",
+                a.kinked,
+                b.kinked
+            );
             let e = worst_by_row(&rows(&a), &rows(&b));
             assert!(e <= IMPLICIT_AGREEMENT, "{what}: Jacobian off by {e:.2e}");
             worst = worst.max(e);

@@ -326,3 +326,69 @@ fn impossible_requests_end_in_cannot_trim() {
         other => panic!("expected a trim failure, got {other:?}"),
     }
 }
+
+/// A straight flight or pull-up on wings level of a symmetric model trims for its
+/// longitudinal unknowns alone (`trim::solver`): the aileron, rudder and sideslip are held
+/// at exactly 0, and the lateral residuals there, what the model gives at zero, stay
+/// within the end game's 1e-13 (the hold's condition). Where the model is not symmetric the hold does not apply and the trim solves
+/// the lateral balance: the c172x's propeller torque needs aileron and rudder, and an
+/// engine out needs rudder (above). The f16 case is the one the hold is for: from its
+/// first guess the mean slopes of its kinks at zero aileron moved the lateral unknowns
+/// off zero and back, and its trim took a second Jacobian.
+#[test]
+fn a_symmetric_flight_trims_exactly_symmetric() {
+    let mut cases = models();
+    if let Some(root) = common::jsbsim_root() {
+        let ac = Aircraft::load(&root.join("aircraft/f16/f16.xml")).unwrap();
+        cases.push(("f16".into(), ac, 20_000.0 * FT, SpeedSpec::Mach(0.7)));
+    }
+    for (name, ac, alt, speed) in cases {
+        let ctx = Context::new(&ac).unwrap();
+        let base = TrimSpec::level(alt, speed);
+        let mut climb = base.clone();
+        climb.gamma = 2f64.to_radians();
+        let mut pullup = base.clone();
+        pullup.manoeuvre = Manoeuvre::Pullup { load_factor: 1.2 };
+        for (what, s) in [
+            ("level", base),
+            ("climb 2 deg", climb),
+            ("pull-up 1.2 g", pullup),
+        ] {
+            let t = trim(&ctx, s).unwrap();
+            check(&name, what, &t);
+            for v in ["aileron_cmd", "rudder_cmd", "beta"] {
+                assert_eq!(var(&t, v), 0.0, "{name} {what}: {v}");
+            }
+            for r in t
+                .residuals
+                .iter()
+                .filter(|r| ["v_dot", "p_dot", "r_dot"].contains(&r.name))
+            {
+                assert!(
+                    r.scaled.abs() <= 1e-13,
+                    "{name} {what}: {} = {:e}",
+                    r.name,
+                    r.scaled
+                );
+            }
+        }
+    }
+    if let Some(root) = common::jsbsim_root() {
+        let ac = Aircraft::load(&root.join("aircraft/c172x/c172x.xml")).unwrap();
+        let ctx = Context::new(&ac).unwrap();
+        let t = trim(
+            &ctx,
+            TrimSpec::level(5000.0 * FT, SpeedSpec::Tas(185.0 * FT)),
+        )
+        .unwrap();
+        check("c172x", "level", &t);
+        assert!(
+            var(&t, "aileron_cmd").abs() > 1e-3,
+            "c172x: torque needs aileron"
+        );
+        assert!(
+            var(&t, "rudder_cmd").abs() > 1e-3,
+            "c172x: torque needs rudder"
+        );
+    }
+}

@@ -1128,7 +1128,11 @@ impl Compiled {
     /// ([`crate::dual::ACCEL_LANES`]), when I − G_a is singular, or when a kink at the
     /// point moves with the accelerations ([`crate::dual::take_wide_coupled`]: there a
     /// lane's branch depends on its total tangent, which this pass does not see); the
-    /// pass's kinks and jumps are then left out of the record.
+    /// pass's kinks and jumps are then left out of the record. A kink whose result is the
+    /// same on either branch (a switch between branches equal in every tangent, as the
+    /// f16's rudder `aerosurface_scale` at its yaw loop's 0 in exactly symmetric flight,
+    /// whose key moves with n_y) does not stop it: its key is recorded with the
+    /// accelerations' share added ([`crate::dual::drain_wide_kinks`]).
     fn fixed_point_tangent_implicit(
         &self,
         ws: &mut Workspace,
@@ -1175,6 +1179,7 @@ impl Compiled {
         let k = self.kin(&sw);
         let before = crate::dual::take_record();
         crate::dual::take_wide_coupled();
+        crate::dual::drain_wide_kinks(|_| {});
         let ev = {
             let mut sc = Scratch::dual(ws, &mut wvalues, &mut wstack, seed);
             self.evaluate_once(&mut sc, &sw, &ctlw, &k, &acc, false)
@@ -1204,6 +1209,16 @@ impl Compiled {
         })();
         let result = out.map(|t| {
             crate::dual::merge_record(mine);
+            // the kinks whose keys move with the accelerations, with their share
+            crate::dual::drain_wide_kinks(|k| {
+                crate::dual::record_kink_tangent(&std::array::from_fn(|l| {
+                    let mut x = k[l];
+                    for j in 0..n {
+                        x += k[LANES + j] * t[(j, l)];
+                    }
+                    x
+                }))
+            });
             let project = |y: Wide| Tangent {
                 v: y.v,
                 d: std::array::from_fn(|l| {
@@ -1231,6 +1246,8 @@ impl Compiled {
                 mach: project(ev.mach),
             }
         });
+        // (what a pass that could not serve kept)
+        crate::dual::drain_wide_kinks(|_| {});
         ws.wvalues = wvalues;
         ws.wstack = wstack;
         result

@@ -13,8 +13,11 @@
 //! that makes no progress on its first step, or a stalled step that holds a bound, moves
 //! on at once. An unknown lying on its bound takes a one-sided column into the box
 //! (there only the inside slope matters, and a clip in the model can make the exact one
-//! zero). Several starting points are tried when the first does not converge (cold
-//! start only). After each step of a cold run that lowered the cost, Broyden steps follow
+//! zero). A straight flight or pull-up on wings level whose lateral residuals vanish with
+//! the aileron, rudder and sideslip at zero (a symmetric model) is solved for its
+//! longitudinal unknowns alone, those three held at exactly zero for as long as the
+//! lateral residuals stay within 1e-3 of the tolerance (`run`). Several starting points
+//! are tried when the first does not converge (cold start only). After each step of a cold run that lowered the cost, Broyden steps follow
 //! on that step's Jacobian, corrected by each step's change of the residuals (`endgame`),
 //! each one plain evaluation, for as long as each halves the largest residual; the next
 //! exact Jacobian is taken where they stop. A warm start from a neighbour takes chord steps with the neighbour's
@@ -213,6 +216,50 @@ const STALL_STEPS: usize = 2;
 /// See [`STALL_STEPS`].
 const STALL_REL: f64 = 1e-6;
 
+/// A symmetric flight's lateral balance ([`lateral_balance`]): the positions of its
+/// unknowns, then of its equations.
+type Lateral = (Vec<usize>, Vec<usize>);
+
+/// The lateral balance of a flight that may be symmetric: the positions of the aileron,
+/// rudder and sideslip among the unknowns, and of v̇, ṗ and ṙ among the equations (a
+/// straight flight or pull-up on wings level, whose other unknowns and equations are
+/// the longitudinal ones); `None` for any other problem (turns, a given sideslip).
+fn lateral_balance(p: &Problem, eqs: &[usize]) -> Option<Lateral> {
+    use super::Var;
+    let vars: Vec<usize> = (0..p.vars.len())
+        .filter(|&k| matches!(p.vars[k], Var::Aileron | Var::Rudder | Var::Beta))
+        .collect();
+    let rows: Vec<usize> = (0..eqs.len())
+        .filter(|&i| matches!(eqs[i], 1 | 3 | 5))
+        .collect();
+    let longitudinal_rest = p
+        .vars
+        .iter()
+        .all(|v| !matches!(v, Var::Phi | Var::TurnRate))
+        && eqs.iter().all(|&e| e <= 6);
+    (longitudinal_rest && vars.len() == 3 && rows.len() == 3).then_some((vars, rows))
+}
+
+/// Whether the lateral balance `lat` ([`lateral_balance`]) holds at `z` (residuals `r`)
+/// as in symmetric flight: its unknowns exactly zero and its residuals within
+/// [`CHORD_MARGIN`] of the tolerance, where the end game stops.
+fn symmetric_at(
+    lat: &(Vec<usize>, Vec<usize>),
+    z: &[f64],
+    r: &DVector<f64>,
+    opt: &Options,
+) -> bool {
+    lat.0.iter().all(|&k| z[k] == 0.0) && lateral_small(lat, r, opt)
+}
+
+/// Whether the lateral residuals of `lat` in `r` are within [`CHORD_MARGIN`] of the
+/// tolerance.
+fn lateral_small(lat: &Lateral, r: &DVector<f64>, opt: &Options) -> bool {
+    lat.1
+        .iter()
+        .all(|&i| r[i].abs() <= CHORD_MARGIN * opt.tolerance)
+}
+
 fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Options) -> Run {
     let eqs = p.equations();
     let sc = p.scales();
@@ -230,6 +277,20 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
     let mut lambda = 1e-3;
     let n = z.len();
     let mut stall = 0;
+    // A symmetric flight of a symmetric model (the lateral unknowns zero, the lateral
+    // residuals vanishing there) is solved for its longitudinal unknowns alone, the
+    // lateral ones held at zero, for as long as the lateral residuals stay within
+    // CHORD_MARGIN of the tolerance; a run that stalls so lets them go (and goes on as
+    // any other). At zero the lateral columns meet the kinks of a symmetric model (an
+    // |β|, the f16's differential tail about its elevator's breakpoint), whose mean
+    // slopes couple them to the longitudinal equations: a step then moves them off zero
+    // (the f16 at 20 000 ft, Mach 0.7 from its first guess: rudder -1.1e-3, β -5.9e-5),
+    // the next one back across their kinks, and the end game stopped there for a second
+    // Jacobian. Held, the f16 trims with one.
+    let lateral = lateral_balance(p, &eqs);
+    let mut sym = lateral.filter(|lat| symmetric_at(lat, &z, &r, opt));
+    // the Jacobian at z of the step that let the lateral unknowns go without moving
+    let mut held_jacobian: Option<(DMatrix<f64>, Vec<bool>)> = None;
     // when the exact Jacobian stops making progress, the columns through a kink by central
     // differences, then every column: at a kink the exact columns are the mean of the
     // one-sided slopes, which can hold the iteration on a control's clip (the c172x's
@@ -248,38 +309,63 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
             break;
         }
         it += 1;
-        let Some((mut j, kinked)) = jacobian_kinked(p, ws, &z, &eqs, &sc, mode) else {
-            return Run {
-                z,
-                iterations: it,
-                status: TrimStatus::NonFinite,
-                cost,
-            };
+        let (j, kinked) = match held_jacobian.take() {
+            Some(jk) => jk,
+            None => {
+                let Some((mut j, kinked)) = jacobian_kinked(p, ws, &z, &eqs, &sc, mode) else {
+                    return Run {
+                        z,
+                        iterations: it,
+                        status: TrimStatus::NonFinite,
+                        cost,
+                    };
+                };
+                if mode != JacMode::Fd && !inward_columns(p, ws, &z, &r, &eqs, &sc, &kinked, &mut j)
+                {
+                    return Run {
+                        z,
+                        iterations: it,
+                        status: TrimStatus::NonFinite,
+                        cost,
+                    };
+                }
+                (j, kinked)
+            }
         };
-        if mode != JacMode::Fd && !inward_columns(p, ws, &z, &r, &eqs, &sc, &kinked, &mut j) {
-            return Run {
-                z,
-                iterations: it,
-                status: TrimStatus::NonFinite,
-                cost,
-            };
-        }
         // the active set: an unknown on a bound whose descent direction leaves the box is
         // held on it for this step (else the projected step of the others is computed as
         // if it moved, and the iteration creeps along the bound)
-        let g = j.transpose() * &r;
+        if sym.as_ref().is_some_and(|lat| !lateral_small(lat, &r, opt)) {
+            sym = None;
+        }
+        // the equations solved and the unknowns that may move: all of them, or the
+        // longitudinal ones of a symmetric flight
+        let (held_lat, rows): (&[usize], Vec<usize>) = match &sym {
+            Some((vars, lat_rows)) => (
+                vars,
+                (0..r.len()).filter(|i| !lat_rows.contains(i)).collect(),
+            ),
+            None => (&[], (0..r.len()).collect()),
+        };
+        let (jr, rr) = if sym.is_some() {
+            (j.select_rows(&rows), r.select_rows(&rows))
+        } else {
+            (j.clone(), r.clone())
+        };
+        let g = jr.transpose() * &rr;
         let free: Vec<usize> = (0..n)
             .filter(|&k| {
                 let (lo, hi) = bound_sides(p, k, z[k], ON_BOUND);
-                !((lo && g[k] > 0.0) || (hi && g[k] < 0.0))
+                !(held_lat.contains(&k) || (lo && g[k] > 0.0) || (hi && g[k] < 0.0))
             })
             .collect();
-        let jf = j.select_columns(&free);
+        let movable = n - held_lat.len();
+        let jf = jr.select_columns(&free);
         let jtf = jf.transpose();
-        let gf = &jtf * &r;
+        let gf = &jtf * &rr;
         // first-order stationary on the box: no step of the free unknowns lowers the cost
         // to first order (a constrained minimum with the residuals not met)
-        let stationary = free.is_empty() || gf.amax() <= 1e-13 * jf.amax() * r.norm();
+        let stationary = free.is_empty() || gf.amax() <= 1e-13 * jf.amax() * rr.norm();
         let mut improved = false;
         // where this step starts (and its Jacobian was taken), kept when it is taken
         let mut z_start: Option<(Vec<f64>, DVector<f64>)> = None;
@@ -321,13 +407,14 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
         if let Some((zj, rj)) = &z_start
             && opt.endgame
             && mode == JacMode::Exact
-            && free.len() == n
-            && eqs.len() == n
+            && free.len() == movable
+            && rows.len() == movable
             && r.amax() >= opt.tolerance
             && endgame(
                 p,
                 ws,
                 (&j, zj, rj, &kinked),
+                (&free, &rows, sym.as_ref()),
                 &mut z,
                 &mut r,
                 &mut cost,
@@ -339,8 +426,21 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
         }
         // holding a bound (every untrimmable point's end), one stalled step is enough: the
         // next stage's differences are what could still move it
-        let held = free.len() < n;
+        let held = free.len() < movable;
         if !improved || stall >= STALL_STEPS || (held && stall > 0) {
+            // the longitudinal unknowns alone make no progress: all of them from here,
+            // in the next stage (at zero the exact lateral columns are the kinks' mean
+            // slopes, which a run that could not trim without them does not need), or in
+            // the last one again (with this step's Jacobian where it is)
+            let released = sym.take().is_some();
+            if released && mode == JacMode::Fd {
+                if !improved {
+                    held_jacobian = Some((j, kinked));
+                }
+                stall = STALL_STEPS - 1;
+                lambda = 1e-3;
+                continue;
+            }
             if mode != JacMode::Fd {
                 mode = if mode == JacMode::Exact {
                     JacMode::ExactKinkedFd
@@ -377,7 +477,9 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
 /// to at most this fraction, else the iteration takes a fresh Jacobian where it is (a
 /// dual-number evaluation costs several plain ones: 5 on the box wing, 10 on the f16).
 /// The f16 at 20 000 ft, Mach 0.7 from its first guess (throttle 0.6; its thrust is an
-/// S-shaped function of the throttle, steepest near the trim's 0.31): two
+/// S-shaped function of the throttle, steepest near the trim's 0.31), its lateral
+/// unknowns held at zero (`run`): one Levenberg-Marquardt step, then Broyden steps to
+/// 1.7e-15: one dual-number evaluation. With the lateral unknowns free, two
 /// Levenberg-Marquardt steps, then six Broyden steps (2.8e-2, 3.4e-3, 1.3e-4, 5.8e-7,
 /// 9.8e-11, 1.8e-16): two dual-number evaluations. The end game before, chord steps on
 /// a fixed Jacobian once a step cut the largest residual tenfold, took four
@@ -386,8 +488,10 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
 const ENDGAME_RATE: f64 = 0.5;
 
 /// The end game of a step of a cold run: Broyden steps from `z` (its residuals `r`) with
-/// the Jacobian `j` (scaled, square, every unknown free) of the step that got there from
-/// `zj` (residuals `rj`), with `kinked` its columns through a kink, on to
+/// the Jacobian `j` (scaled, every unknown free) of the step that got there from `zj`
+/// (residuals `rj`), with `kinked` its columns through a kink, solved on its square part
+/// `rows` × `cols` (all of it, or a symmetric flight's longitudinal equations and
+/// unknowns, `sym` its lateral balance held at zero), on to
 /// [`CHORD_MARGIN`] of the tolerance. Each step's change of the residuals Δr corrects the
 /// Jacobian along the step Δz (Broyden's update, J += (Δr − J·Δz)·Δzᵀ/|Δz|², starting
 /// with the step from `zj` to `z`): the secant slopes where the one taken at `zj` has
@@ -397,7 +501,8 @@ const ENDGAME_RATE: f64 = 0.5;
 /// steps from 3.1e-5 to 1.8e-16, each about 300 times smaller, where it took two
 /// Levenberg-Marquardt steps to 1.6e-6 and four chord steps to 4e-15). Each step that lowers the cost is kept (`z`, `r`, `cost`,
 /// `it` updated); the end game stops at (and discards) one that does not, that contracts
-/// by less than [`ENDGAME_RATE`], that leaves the box, or that takes an unknown whose
+/// by less than [`ENDGAME_RATE`], that leaves the box, that takes a held lateral
+/// residual past [`CHORD_MARGIN`] of the tolerance, or that takes an unknown whose
 /// column met a kink across (or off) its value at `zj`, where the kink is: on the other
 /// side the mean of the one-sided slopes holds neither (an SDSA set's elevator table,
 /// kinked at the first guess's 0 and flat below it: a chord step from +0.003 took the
@@ -408,6 +513,7 @@ fn endgame(
     p: &Problem,
     ws: &mut crate::model::Workspace,
     (j, zj, rj, kinked): (&DMatrix<f64>, &[f64], &DVector<f64>, &[bool]),
+    (cols, rows, sym): (&[usize], &[usize], Option<&Lateral>),
     z: &mut Vec<f64>,
     r: &mut DVector<f64>,
     cost: &mut f64,
@@ -416,10 +522,14 @@ fn endgame(
 ) -> bool {
     let eqs = p.equations();
     let sc = p.scales();
-    let n = z.len();
     // Broyden's update: each step's change of the residuals corrects the Jacobian along
     // that step (the secant condition J·Δz = Δr), starting with the step to z from zj
-    let mut jb = j.clone();
+    let whole = cols.len() == z.len() && rows.len() == r.len();
+    let mut jb = if whole {
+        j.clone()
+    } else {
+        j.select_rows(rows).select_columns(cols)
+    };
     let broyden = |jb: &mut DMatrix<f64>, dz: &DVector<f64>, dr: &DVector<f64>| {
         let dd = dz.norm_squared();
         if dd > 0.0 && dd.is_finite() {
@@ -427,14 +537,18 @@ fn endgame(
             *jb += miss * (dz.transpose() / dd);
         }
     };
-    let dz0 = DVector::from_iterator(n, z.iter().zip(zj).map(|(a, b)| a - b));
-    broyden(&mut jb, &dz0, &(&*r - rj));
+    let on_rows = |v: &DVector<f64>| DVector::from_iterator(rows.len(), rows.iter().map(|&i| v[i]));
+    let dz0 = DVector::from_iterator(cols.len(), cols.iter().map(|&k| z[k] - zj[k]));
+    broyden(&mut jb, &dz0, &on_rows(&(&*r - rj)));
     let mut kept = false;
     while r.amax() >= CHORD_MARGIN * opt.tolerance && *it < opt.max_iterations {
-        let Some(step) = jb.clone().lu().solve(&(-&*r)) else {
+        let Some(step) = jb.clone().lu().solve(&(-on_rows(r))) else {
             break;
         };
-        let zn: Vec<f64> = z.iter().zip(step.iter()).map(|(a, b)| a + b).collect();
+        let mut zn = z.clone();
+        for (&k, s) in cols.iter().zip(step.iter()) {
+            zn[k] += s;
+        }
         let crosses = |k: usize| {
             let (was, now) = (z[k] - zj[k], zn[k] - zj[k]);
             if was == 0.0 {
@@ -444,7 +558,9 @@ fn endgame(
             }
         };
         if !strictly_inside(p, &zn)
-            || (0..n).any(|k| kinked.get(k).copied().unwrap_or(true) && crosses(k))
+            || cols
+                .iter()
+                .any(|&k| kinked.get(k).copied().unwrap_or(true) && crosses(k))
         {
             break;
         }
@@ -454,12 +570,16 @@ fn endgame(
         let cn = rn.norm_squared();
         // a step that does not contract fast is not kept: the Jacobian no longer
         // describes the model here (a kink crossed), and such a step can still lower the
-        // cost while it moves far (an SDSA set's elevator table, kinked at the trim's 0)
-        if cn >= *cost || rn.amax() > ENDGAME_RATE * r.amax() {
+        // cost while it moves far (an SDSA set's elevator table, kinked at the trim's 0);
+        // nor one of a symmetric flight whose lateral residuals grew
+        if cn >= *cost
+            || rn.amax() > ENDGAME_RATE * r.amax()
+            || sym.is_some_and(|lat| !lateral_small(lat, &rn, opt))
+        {
             break;
         }
         *it += 1;
-        let dr = &rn - &*r;
+        let dr = on_rows(&(&rn - &*r));
         *z = zn;
         *r = rn;
         *cost = cn;
