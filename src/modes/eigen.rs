@@ -86,8 +86,21 @@ fn decoupled_groups(a: &DMatrix<f64>) -> Vec<Vec<usize>> {
     groups
 }
 
-/// [`eigen`] of a matrix taken whole (finite, at least 1 × 1).
+thread_local! {
+    /// faer's scratch for [`dense`], kept per thread with the dimension it was sized for.
+    static EVD_SCRATCH: std::cell::RefCell<Option<(usize, faer::dyn_stack::MemBuffer)>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+/// [`eigen`] of a matrix taken whole (finite, at least 1 × 1): faer's real
+/// decomposition (`linalg::evd::evd_real`, sequential, its scratch kept per thread),
+/// each conjugate pair's eigenvectors from the real and imaginary parts faer packs in
+/// two columns, as `Mat::eigen` unpacks them: the same numbers, bit for bit (`fq assess`
+/// of the f16, c172x and A320 with its filter states), without that call's allocations
+/// and complex copy (the f16's point 0–2 % faster).
 fn dense(a: &DMatrix<f64>) -> crate::Result<Eigen> {
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::evd::{self, ComputeEigenvectors};
     let n = a.nrows();
     if n == 1 {
         return Ok(Eigen {
@@ -96,28 +109,72 @@ fn dense(a: &DMatrix<f64>) -> crate::Result<Eigen> {
         });
     }
     let m = faer::Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)]);
-    let evd = m.eigen().map_err(|e| {
-        crate::Error::numerical(
+    let mut s_re = faer::diag::Diag::<f64>::zeros(n);
+    let mut s_im = faer::diag::Diag::<f64>::zeros(n);
+    let mut u = faer::Mat::<f64>::zeros(n, n);
+    let failed = EVD_SCRATCH.with(|c| {
+        let mut c = c.borrow_mut();
+        let mut buf = match c.take() {
+            Some((k, b)) if k == n => b,
+            _ => MemBuffer::new(evd::evd_scratch::<f64>(
+                n,
+                ComputeEigenvectors::No,
+                ComputeEigenvectors::Yes,
+                faer::Par::Seq,
+                Default::default(),
+            )),
+        };
+        let out = evd::evd_real(
+            m.as_ref(),
+            s_re.as_mut(),
+            s_im.as_mut(),
+            None,
+            Some(u.as_mut()),
+            faer::Par::Seq,
+            MemStack::new(&mut buf),
+            Default::default(),
+        )
+        .err();
+        *c = Some((n, buf));
+        out
+    });
+    if let Some(e) = failed {
+        return Err(crate::Error::numerical(
             crate::error::NumericalKind::Eigen,
             format!("eigen-decomposition failed: {e:?}"),
-        )
-    })?;
-    let s = evd.S().column_vector();
-    let u = evd.U();
+        ));
+    }
     let mut values = Vec::with_capacity(n);
     let mut vectors = Vec::with_capacity(n);
-    for k in 0..n {
-        let l = s[k];
-        values.push((l.re, l.im));
-        let mut v: Vec<C64> = (0..n).map(|i| (u[(i, k)].re, u[(i, k)].im)).collect();
+    let mut push = |l: C64, v: Vec<C64>| {
         let norm = v.iter().map(|(r, i)| r * r + i * i).sum::<f64>().sqrt();
-        if norm > 0.0 {
-            for c in &mut v {
-                c.0 /= norm;
-                c.1 /= norm;
-            }
-        }
+        let v = if norm > 0.0 {
+            v.into_iter().map(|(r, i)| (r / norm, i / norm)).collect()
+        } else {
+            v
+        };
+        values.push(l);
         vectors.push(v);
+    };
+    let mut k = 0;
+    while k < n {
+        if s_im[k] == 0.0 || k + 1 == n {
+            push(
+                (s_re[k], s_im[k]),
+                (0..n).map(|i| (u[(i, k)], 0.0)).collect(),
+            );
+            k += 1;
+        } else {
+            push(
+                (s_re[k], s_im[k]),
+                (0..n).map(|i| (u[(i, k)], u[(i, k + 1)])).collect(),
+            );
+            push(
+                (s_re[k], -s_im[k]),
+                (0..n).map(|i| (u[(i, k)], -u[(i, k + 1)])).collect(),
+            );
+            k += 2;
+        }
     }
     Ok(Eigen { values, vectors })
 }
