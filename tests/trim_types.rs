@@ -327,68 +327,87 @@ fn impossible_requests_end_in_cannot_trim() {
     }
 }
 
+/// The bound on a held lateral residual (scaled): the solver holds the lateral unknowns
+/// only while v̇, ṗ and ṙ stay within its end game's margin, CHORD_MARGIN (1e-3) times
+/// the tolerance (1e-10) (`trim::solver`).
+const HELD_LATERAL_RESIDUAL: f64 = 1e-13;
+
+/// Level, a 2° climb and a 1.2 g pull-up of `ac` trim with the aileron, rudder and
+/// sideslip at exactly 0 and the lateral residuals within [`HELD_LATERAL_RESIDUAL`].
+fn assert_trims_exactly_symmetric(name: &str, ac: &Aircraft, alt: f64, speed: SpeedSpec) {
+    let ctx = Context::new(ac).unwrap();
+    let base = TrimSpec::level(alt, speed);
+    let mut climb = base.clone();
+    climb.gamma = 2f64.to_radians();
+    let mut pullup = base.clone();
+    pullup.manoeuvre = Manoeuvre::Pullup { load_factor: 1.2 };
+    for (what, s) in [
+        ("level", base),
+        ("climb 2 deg", climb),
+        ("pull-up 1.2 g", pullup),
+    ] {
+        let t = trim(&ctx, s).unwrap();
+        check(name, what, &t);
+        for v in ["aileron_cmd", "rudder_cmd", "beta"] {
+            assert_eq!(var(&t, v), 0.0, "{name} {what}: {v}");
+        }
+        for r in t
+            .residuals
+            .iter()
+            .filter(|r| ["v_dot", "p_dot", "r_dot"].contains(&r.name))
+        {
+            assert!(
+                r.scaled.abs() <= HELD_LATERAL_RESIDUAL,
+                "{name} {what}: {} = {:e}",
+                r.name,
+                r.scaled
+            );
+        }
+    }
+}
+
 /// A straight flight or pull-up on wings level of a symmetric model trims for its
 /// longitudinal unknowns alone (`trim::solver`): the aileron, rudder and sideslip are held
 /// at exactly 0, and the lateral residuals there, what the model gives at zero, stay
-/// within the end game's 1e-13 (the hold's condition). Where the model is not symmetric the hold does not apply and the trim solves
-/// the lateral balance: the c172x's propeller torque needs aileron and rudder, and an
-/// engine out needs rudder (above). The f16 case is the one the hold is for: from its
-/// first guess the mean slopes of its kinks at zero aileron moved the lateral unknowns
-/// off zero and back, and its trim took a second Jacobian.
+/// within the hold's condition ([`HELD_LATERAL_RESIDUAL`]): the box wing, and the 737,
+/// A320 and global5000 with the JSBSim package (required in CI, as in the tests above).
 #[test]
 fn a_symmetric_flight_trims_exactly_symmetric() {
-    let mut cases = models();
-    if let Some(root) = common::jsbsim_root() {
-        let ac = Aircraft::load(&root.join("aircraft/f16/f16.xml")).unwrap();
-        cases.push(("f16".into(), ac, 20_000.0 * FT, SpeedSpec::Mach(0.7)));
+    for (name, ac, alt, speed) in models() {
+        assert_trims_exactly_symmetric(&name, &ac, alt, speed);
     }
-    for (name, ac, alt, speed) in cases {
-        let ctx = Context::new(&ac).unwrap();
-        let base = TrimSpec::level(alt, speed);
-        let mut climb = base.clone();
-        climb.gamma = 2f64.to_radians();
-        let mut pullup = base.clone();
-        pullup.manoeuvre = Manoeuvre::Pullup { load_factor: 1.2 };
-        for (what, s) in [
-            ("level", base),
-            ("climb 2 deg", climb),
-            ("pull-up 1.2 g", pullup),
-        ] {
-            let t = trim(&ctx, s).unwrap();
-            check(&name, what, &t);
-            for v in ["aileron_cmd", "rudder_cmd", "beta"] {
-                assert_eq!(var(&t, v), 0.0, "{name} {what}: {v}");
-            }
-            for r in t
-                .residuals
-                .iter()
-                .filter(|r| ["v_dot", "p_dot", "r_dot"].contains(&r.name))
-            {
-                assert!(
-                    r.scaled.abs() <= 1e-13,
-                    "{name} {what}: {} = {:e}",
-                    r.name,
-                    r.scaled
-                );
-            }
-        }
-    }
-    if let Some(root) = common::jsbsim_root() {
-        let ac = Aircraft::load(&root.join("aircraft/c172x/c172x.xml")).unwrap();
-        let ctx = Context::new(&ac).unwrap();
-        let t = trim(
-            &ctx,
-            TrimSpec::level(5000.0 * FT, SpeedSpec::Tas(185.0 * FT)),
-        )
-        .unwrap();
-        check("c172x", "level", &t);
-        assert!(
-            var(&t, "aileron_cmd").abs() > 1e-3,
-            "c172x: torque needs aileron"
-        );
-        assert!(
-            var(&t, "rudder_cmd").abs() > 1e-3,
-            "c172x: torque needs rudder"
-        );
-    }
+}
+
+/// The f16 is the case the hold is for: from its first guess the mean slopes of its kinks
+/// at zero aileron moved the lateral unknowns off zero and back, its trim took a second
+/// Jacobian, and ended 1e-20 off symmetry (this test fails so). Where the model is not
+/// symmetric the hold does not apply and the trim solves the lateral balance: the c172x's
+/// propeller torque needs aileron and rudder (and an engine out needs rudder, above).
+#[test]
+#[cfg_attr(
+    fq_no_jsbsim,
+    ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
+)]
+fn the_f16_trims_exactly_symmetric_and_the_c172x_does_not() {
+    let Some(root) = common::jsbsim_root_or_skip("trim_types") else {
+        return;
+    };
+    let f16 = Aircraft::load(&root.join("aircraft/f16/f16.xml")).unwrap();
+    assert_trims_exactly_symmetric("f16", &f16, 20_000.0 * FT, SpeedSpec::Mach(0.7));
+    let ac = Aircraft::load(&root.join("aircraft/c172x/c172x.xml")).unwrap();
+    let ctx = Context::new(&ac).unwrap();
+    let t = trim(
+        &ctx,
+        TrimSpec::level(5000.0 * FT, SpeedSpec::Tas(185.0 * FT)),
+    )
+    .unwrap();
+    check("c172x", "level", &t);
+    assert!(
+        var(&t, "aileron_cmd").abs() > 1e-3,
+        "c172x: torque needs aileron"
+    );
+    assert!(
+        var(&t, "rudder_cmd").abs() > 1e-3,
+        "c172x: torque needs rudder"
+    );
 }

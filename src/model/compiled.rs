@@ -1209,25 +1209,21 @@ impl Compiled {
         })();
         let result = out.map(|t| {
             crate::dual::merge_record(mine);
-            // the kinks whose keys move with the accelerations, with their share
-            crate::dual::drain_wide_kinks(|k| {
-                crate::dual::record_kink_tangent(&std::array::from_fn(|l| {
-                    let mut x = k[l];
+            // a tangent's total on the Tangent lanes: its own, plus the accelerations' share
+            let total = |d: &[f64; crate::dual::WIDE_LANES]| -> [f64; LANES] {
+                std::array::from_fn(|l| {
+                    let mut x = d[l];
                     for j in 0..n {
-                        x += k[LANES + j] * t[(j, l)];
+                        x += d[LANES + j] * t[(j, l)];
                     }
                     x
-                }))
-            });
+                })
+            };
+            // the kinks whose keys move with the accelerations, with their share
+            crate::dual::drain_wide_kinks(|k| crate::dual::record_kink_tangent(&total(k)));
             let project = |y: Wide| Tangent {
                 v: y.v,
-                d: std::array::from_fn(|l| {
-                    let mut x = y.d[l];
-                    for j in 0..n {
-                        x += y.d[LANES + j] * t[(j, l)];
-                    }
-                    x
-                }),
+                d: total(&y.d),
             };
             if ws.fcs_on {
                 // what fcs_rates_dual reads

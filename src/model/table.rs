@@ -92,7 +92,13 @@ fn segment(x: &[f64], k: f64) -> (usize, f64) {
     if k >= x[n - 1] {
         return (n - 2, 1.0);
     }
-    let i = first_at_or_above(x, k);
+    cell_fraction(x, first_at_or_above(x, k), k)
+}
+
+/// The segment [x[i - 1], x[i]] and `k`'s fraction in it, clamped to [0, 1] (0 on a
+/// segment of zero span); `0 < i < x.len()`.
+#[inline]
+fn cell_fraction(x: &[f64], i: usize, k: f64) -> (usize, f64) {
     let x0 = x[i - 1];
     let span = x[i] - x0;
     let f = if span > 0.0 {
@@ -158,14 +164,7 @@ fn axis_sides(x: &[f64], k: f64) -> ((usize, f64), [SideCell; 2]) {
     } else if k >= x[n - 1] {
         (n - 2, 1.0)
     } else {
-        let x0 = x[j - 1];
-        let span = x[j] - x0;
-        let f = if span > 0.0 {
-            ((k - x0) / span).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        (j - 1, f)
+        cell_fraction(x, j, k)
     };
     // snap: the key as the breakpoint it is within BREAKPOINT_SNAP of, with the
     // partition points of b < ks and b <= ks

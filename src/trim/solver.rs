@@ -243,12 +243,7 @@ fn lateral_balance(p: &Problem, eqs: &[usize]) -> Option<Lateral> {
 /// Whether the lateral balance `lat` ([`lateral_balance`]) holds at `z` (residuals `r`)
 /// as in symmetric flight: its unknowns exactly zero and its residuals within
 /// [`CHORD_MARGIN`] of the tolerance, where the end game stops.
-fn symmetric_at(
-    lat: &(Vec<usize>, Vec<usize>),
-    z: &[f64],
-    r: &DVector<f64>,
-    opt: &Options,
-) -> bool {
+fn symmetric_at(lat: &Lateral, z: &[f64], r: &DVector<f64>, opt: &Options) -> bool {
     lat.0.iter().all(|&k| z[k] == 0.0) && lateral_small(lat, r, opt)
 }
 
@@ -289,8 +284,6 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
     // Jacobian. Held, the f16 trims with one.
     let lateral = lateral_balance(p, &eqs);
     let mut sym = lateral.filter(|lat| symmetric_at(lat, &z, &r, opt));
-    // the Jacobian at z of the step that let the lateral unknowns go without moving
-    let mut held_jacobian: Option<(DMatrix<f64>, Vec<bool>)> = None;
     // when the exact Jacobian stops making progress, the columns through a kink by central
     // differences, then every column: at a kink the exact columns are the mean of the
     // one-sided slopes, which can hold the iteration on a control's clip (the c172x's
@@ -309,29 +302,22 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
             break;
         }
         it += 1;
-        let (j, kinked) = match held_jacobian.take() {
-            Some(jk) => jk,
-            None => {
-                let Some((mut j, kinked)) = jacobian_kinked(p, ws, &z, &eqs, &sc, mode) else {
-                    return Run {
-                        z,
-                        iterations: it,
-                        status: TrimStatus::NonFinite,
-                        cost,
-                    };
-                };
-                if mode != JacMode::Fd && !inward_columns(p, ws, &z, &r, &eqs, &sc, &kinked, &mut j)
-                {
-                    return Run {
-                        z,
-                        iterations: it,
-                        status: TrimStatus::NonFinite,
-                        cost,
-                    };
-                }
-                (j, kinked)
-            }
+        let Some((mut j, kinked)) = jacobian_kinked(p, ws, &z, &eqs, &sc, mode) else {
+            return Run {
+                z,
+                iterations: it,
+                status: TrimStatus::NonFinite,
+                cost,
+            };
         };
+        if mode != JacMode::Fd && !inward_columns(p, ws, &z, &r, &eqs, &sc, &kinked, &mut j) {
+            return Run {
+                z,
+                iterations: it,
+                status: TrimStatus::NonFinite,
+                cost,
+            };
+        }
         // the active set: an unknown on a bound whose descent direction leaves the box is
         // held on it for this step (else the projected step of the others is computed as
         // if it moved, and the iteration creeps along the bound)
@@ -347,12 +333,14 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
             ),
             None => (&[], (0..r.len()).collect()),
         };
-        let (jr, rr) = if sym.is_some() {
-            (j.select_rows(&rows), r.select_rows(&rows))
-        } else {
-            (j.clone(), r.clone())
+        let selected = sym
+            .is_some()
+            .then(|| (j.select_rows(&rows), r.select_rows(&rows)));
+        let (jr, rr) = match &selected {
+            Some((jr, rr)) => (jr, rr),
+            None => (&j, &r),
         };
-        let g = jr.transpose() * &rr;
+        let g = jr.transpose() * rr;
         let free: Vec<usize> = (0..n)
             .filter(|&k| {
                 let (lo, hi) = bound_sides(p, k, z[k], ON_BOUND);
@@ -362,7 +350,7 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
         let movable = n - held_lat.len();
         let jf = jr.select_columns(&free);
         let jtf = jf.transpose();
-        let gf = &jtf * &rr;
+        let gf = &jtf * rr;
         // first-order stationary on the box: no step of the free unknowns lowers the cost
         // to first order (a constrained minimum with the residuals not met)
         let stationary = free.is_empty() || gf.amax() <= 1e-13 * jf.amax() * rr.norm();
@@ -431,12 +419,9 @@ fn run(p: &Problem, ws: &mut crate::model::Workspace, z0: Vec<f64>, opt: &Option
             // the longitudinal unknowns alone make no progress: all of them from here,
             // in the next stage (at zero the exact lateral columns are the kinks' mean
             // slopes, which a run that could not trim without them does not need), or in
-            // the last one again (with this step's Jacobian where it is)
+            // the last one again
             let released = sym.take().is_some();
             if released && mode == JacMode::Fd {
-                if !improved {
-                    held_jacobian = Some((j, kinked));
-                }
                 stall = STALL_STEPS - 1;
                 lambda = 1e-3;
                 continue;
