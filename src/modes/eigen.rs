@@ -19,7 +19,9 @@ pub struct Eigen {
 /// element couples two groups, either way: an aircraft's longitudinal and lateral states
 /// in symmetric flight) is decomposed group by group, each eigenvector zero outside its
 /// group: exactly the eigenpairs of the whole, at a fraction of the cost (faer's 8 × 8
-/// decomposition takes about 19 µs, two 4 × 4 ones about 8 µs).
+/// decomposition takes about 19 µs, two 4 × 4 ones about 8 µs). Within a group, states
+/// that drive the others one way only (block triangular) are decomposed block by block
+/// too ([`one_way`]).
 pub fn eigen(a: &DMatrix<f64>) -> crate::Result<Eigen> {
     let n = a.nrows();
     if n == 0 {
@@ -36,13 +38,13 @@ pub fn eigen(a: &DMatrix<f64>) -> crate::Result<Eigen> {
     }
     let groups = decoupled_groups(a);
     if groups.len() == 1 {
-        return dense(a);
+        return one_way(a);
     }
     let mut values = Vec::with_capacity(n);
     let mut vectors = Vec::with_capacity(n);
     for g in &groups {
         let sub = DMatrix::from_fn(g.len(), g.len(), |i, j| a[(g[i], g[j])]);
-        let e = dense(&sub)?;
+        let e = one_way(&sub)?;
         for (l, v) in e.values.into_iter().zip(e.vectors) {
             let mut full = vec![(0.0, 0.0); n];
             for (&i, c) in g.iter().zip(v) {
@@ -84,6 +86,138 @@ fn decoupled_groups(a: &DMatrix<f64>) -> Vec<Vec<usize>> {
         groups.push(members);
     }
     groups
+}
+
+/// The strongly connected components of the influence graph of `a` (an edge j → i
+/// wherever a(i, j) is not zero: state j drives state i), each in increasing order, in
+/// a topological order (a component drives only components after it).
+fn driving_blocks(a: &DMatrix<f64>) -> Vec<Vec<usize>> {
+    let n = a.nrows();
+    // reach[i * n + j]: j is reachable from i (Warshall's closure; n is a dozen at most)
+    let mut reach = vec![false; n * n];
+    for i in 0..n {
+        reach[i * n + i] = true;
+        for j in 0..n {
+            if a[(j, i)] != 0.0 {
+                reach[i * n + j] = true;
+            }
+        }
+    }
+    for k in 0..n {
+        for i in 0..n {
+            if reach[i * n + k] {
+                for j in 0..n {
+                    if reach[k * n + j] {
+                        reach[i * n + j] = true;
+                    }
+                }
+            }
+        }
+    }
+    let mut block = vec![usize::MAX; n];
+    let mut blocks: Vec<Vec<usize>> = Vec::new();
+    for i in 0..n {
+        if block[i] != usize::MAX {
+            continue;
+        }
+        let members: Vec<usize> = (0..n)
+            .filter(|&j| reach[i * n + j] && reach[j * n + i])
+            .collect();
+        for &j in &members {
+            block[j] = blocks.len();
+        }
+        blocks.push(members);
+    }
+    // a block before every block it reaches: by the count of blocks that reach it
+    let reached_by = |b: &Vec<usize>| {
+        blocks
+            .iter()
+            .filter(|o| o[0] != b[0] && reach[o[0] * n + b[0]])
+            .count()
+    };
+    let mut order: Vec<(usize, Vec<usize>)> =
+        blocks.iter().map(|b| (reached_by(b), b.clone())).collect();
+    order.sort_by_key(|(k, b)| (*k, b[0]));
+    order.into_iter().map(|(_, b)| b).collect()
+}
+
+/// Relative separation below which an eigenvalue of one block counts as shared with a
+/// block it drives ([`one_way`] then decomposes the matrix whole): (λI − A_mm) is then
+/// near singular and the eigenvector's part in block m ill-determined by substitution.
+const BLOCK_SEPARATION: f64 = 1e-8;
+
+/// [`dense`] of a matrix whose states split into blocks that drive one another one way
+/// only (block triangular after a permutation: the f16's roll rate drives u̇, ẇ and q̇
+/// through its flaperons' mean slopes at the symmetric trim, while no longitudinal state
+/// drives a lateral one): the eigenvalues are the diagonal blocks' ([`dense`] of each),
+/// and the eigenvector of an eigenvalue λ of block k is the block's own on k, zero on the
+/// blocks before it, and on each block m after it the solution of
+/// (λI − A_mm)·v_m = Σ A_mj·v_j over the blocks j before m (complex LU), normalised to
+/// unit 2-norm as a whole: the eigenpairs of the whole, exactly, where faer's
+/// decomposition of the whole gives them to rounding (a lateral component of 1e-15 in
+/// a longitudinal mode is 0 here). Two 4 × 4 decompositions cost about two thirds of one
+/// 8 × 8. The whole is taken at once when the blocks are one, or when an eigenvalue of
+/// a block lies within [`BLOCK_SEPARATION`] of one of a block it drives.
+fn one_way(a: &DMatrix<f64>) -> crate::Result<Eigen> {
+    use nalgebra::Complex;
+    let n = a.nrows();
+    let blocks = driving_blocks(a);
+    if blocks.len() == 1 {
+        return dense(a);
+    }
+    let sub = |b: &[usize]| DMatrix::from_fn(b.len(), b.len(), |i, j| a[(b[i], b[j])]);
+    let parts = blocks
+        .iter()
+        .map(|b| dense(&sub(b)))
+        .collect::<crate::Result<Vec<Eigen>>>()?;
+    let scale = a.amax();
+    let mut values = Vec::with_capacity(n);
+    let mut vectors = Vec::with_capacity(n);
+    for (k, part) in parts.iter().enumerate() {
+        for (&(lr, li), w) in part.values.iter().zip(&part.vectors) {
+            let lambda = Complex::new(lr, li);
+            let mut v = vec![Complex::new(0.0, 0.0); n];
+            for (&i, &(re, im)) in blocks[k].iter().zip(w) {
+                v[i] = Complex::new(re, im);
+            }
+            for m in k + 1..blocks.len() {
+                let bm = &blocks[m];
+                let rhs = nalgebra::DVector::from_fn(bm.len(), |r, _| {
+                    let i = bm[r];
+                    (0..n)
+                        .filter(|j| !bm.contains(j))
+                        .fold(Complex::new(0.0, 0.0), |s, j| s + v[j] * a[(i, j)])
+                });
+                if rhs.iter().all(|c| c.re == 0.0 && c.im == 0.0) {
+                    continue;
+                }
+                let near = parts[m].values.iter().any(|&(mr, mi)| {
+                    (lambda - Complex::new(mr, mi)).norm()
+                        <= BLOCK_SEPARATION * (scale + lambda.norm())
+                });
+                let lhs = DMatrix::from_fn(bm.len(), bm.len(), |r, c| {
+                    let d = if r == c {
+                        lambda
+                    } else {
+                        Complex::new(0.0, 0.0)
+                    };
+                    d - Complex::new(a[(bm[r], bm[c])], 0.0)
+                });
+                match lhs.lu().solve(&rhs) {
+                    Some(x) if !near && x.iter().all(|c| c.re.is_finite() && c.im.is_finite()) => {
+                        for (&i, c) in bm.iter().zip(x.iter()) {
+                            v[i] = *c;
+                        }
+                    }
+                    _ => return dense(a),
+                }
+            }
+            let norm = v.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
+            values.push((lr, li));
+            vectors.push(v.iter().map(|c| (c.re / norm, c.im / norm)).collect());
+        }
+    }
+    Ok(Eigen { values, vectors })
 }
 
 thread_local! {
@@ -202,4 +336,83 @@ pub fn residuals(a: &DMatrix<f64>, e: &Eigen) -> Vec<f64> {
             s.sqrt() / an
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A v = λ v, relative to max|A|.
+    fn worst_residual(a: &DMatrix<f64>, e: &Eigen) -> f64 {
+        residuals(a, e).into_iter().fold(0.0, f64::max)
+    }
+
+    fn sorted(mut v: Vec<C64>) -> Vec<C64> {
+        v.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.total_cmp(&y.1)));
+        v
+    }
+
+    /// Rounding of an eigenvalue of a 6 × 6 matrix of entries of order 1 to 10 by faer's
+    /// QR iteration (a few ulps of max|A| per root); the block and whole decompositions
+    /// differ by both roundings.
+    const ROOTS_AGREE: f64 = 1e-12;
+    /// ‖A v − λ v‖ / ‖A‖ of a unit eigenvector, at rounding level.
+    const PAIR_RESIDUAL: f64 = 1e-14;
+
+    /// A longitudinal block (states 0, 2, 4) driven by a lateral one (1, 3, 5) and not
+    /// driving it back, in the f16's pattern (its roll rate into u̇, ẇ and q̇).
+    fn one_way_matrix() -> DMatrix<f64> {
+        let mut a = DMatrix::zeros(6, 6);
+        let lon = [[-0.02, 0.1, -9.8], [-0.3, -1.2, 0.0], [0.01, -4.0, -0.9]];
+        let lat = [[-0.2, 0.05, -1.0], [-8.0, -3.0, 0.6], [2.5, -0.1, -0.4]];
+        for i in 0..3 {
+            for j in 0..3 {
+                a[(2 * i, 2 * j)] = lon[i][j];
+                a[(2 * i + 1, 2 * j + 1)] = lat[i][j];
+            }
+        }
+        // the lateral state 3 drives the longitudinal rows
+        a[(0, 3)] = -3.7;
+        a[(2, 3)] = -18.5;
+        a[(4, 3)] = -0.1;
+        a
+    }
+
+    #[test]
+    fn one_way_blocks_give_the_whole_matrix_eigenpairs() {
+        let a = one_way_matrix();
+        let blocks = driving_blocks(&a);
+        assert_eq!(blocks, vec![vec![1, 3, 5], vec![0, 2, 4]]);
+        let e = eigen(&a).unwrap();
+        let whole = dense(&a).unwrap();
+        assert!(
+            worst_residual(&a, &e) < PAIR_RESIDUAL,
+            "{}",
+            worst_residual(&a, &e)
+        );
+        for (x, y) in sorted(e.values.clone()).iter().zip(sorted(whole.values)) {
+            assert!((x.0 - y.0).abs() < ROOTS_AGREE && (x.1 - y.1).abs() < ROOTS_AGREE);
+        }
+        // a longitudinal root's vector is exactly zero on the lateral states
+        let lon_block = dense(&DMatrix::from_fn(3, 3, |i, j| a[(2 * i, 2 * j)])).unwrap();
+        let mut longitudinal = 0;
+        for (l, v) in e.values.iter().zip(&e.vectors) {
+            if lon_block.values.contains(l) {
+                longitudinal += 1;
+                assert!([1, 3, 5].iter().all(|&i| v[i] == (0.0, 0.0)));
+            }
+        }
+        assert_eq!(longitudinal, 3);
+    }
+
+    #[test]
+    fn a_root_shared_with_a_driven_block_is_taken_whole() {
+        // a Jordan block: state 1 drives state 0, both with the root 1
+        let a = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 0.0, 1.0]);
+        assert_eq!(driving_blocks(&a).len(), 2);
+        let e = one_way(&a).unwrap();
+        let whole = dense(&a).unwrap();
+        assert_eq!(e.values, whole.values);
+        assert_eq!(e.vectors, whole.vectors);
+    }
 }
