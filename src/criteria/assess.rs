@@ -91,6 +91,7 @@ pub struct Assessment {
 }
 
 /// A quantity value, or why there is none.
+#[derive(Clone)]
 enum QValue {
     /// A value (may be +inf).
     Value(f64, Vec<String>),
@@ -158,7 +159,31 @@ fn roll_spiral_note(v: &ModeValues) -> String {
     }
 }
 
-fn quantity_value(mode: &str, name: &str, v: &ModeValues) -> QValue {
+/// The short period's and the phugoid's oscillation ([`osc_or_real`]) for one set of
+/// mode values, each found (and its note written) once however many requirements read it
+/// (five of the f16's entries read the short period's, whose equivalent from two real
+/// roots has a note of five formatted numbers).
+#[derive(Default)]
+struct Oscillations {
+    short_period: std::cell::OnceCell<Result<(Oscillation, Vec<String>), QValue>>,
+    phugoid: std::cell::OnceCell<Result<(Oscillation, Vec<String>), QValue>>,
+}
+
+impl Oscillations {
+    fn short_period(&self, v: &ModeValues) -> Result<(Oscillation, Vec<String>), QValue> {
+        self.short_period
+            .get_or_init(|| osc_or_real(v.short_period, v.short_period_real, "short period"))
+            .clone()
+    }
+
+    fn phugoid(&self, v: &ModeValues) -> Result<(Oscillation, Vec<String>), QValue> {
+        self.phugoid
+            .get_or_init(|| osc_or_real(v.phugoid, v.phugoid_real, "phugoid"))
+            .clone()
+    }
+}
+
+fn quantity_value(mode: &str, name: &str, v: &ModeValues, osc: &Oscillations) -> QValue {
     let val = |x: f64, notes: Vec<String>| QValue::Value(x, notes);
     match (mode, name) {
         ("short_period", "n_alpha") => match v.n_alpha_g_per_rad {
@@ -167,11 +192,10 @@ fn quantity_value(mode: &str, name: &str, v: &ModeValues) -> QValue {
             None => QValue::Missing("n/alpha not given".into()),
         },
         ("short_period", q) => {
-            let (o, notes) =
-                match osc_or_real(v.short_period, v.short_period_real, "short period") {
-                    Ok(x) => x,
-                    Err(e) => return e,
-                };
+            let (o, notes) = match osc.short_period(v) {
+                Ok(x) => x,
+                Err(e) => return e,
+            };
             match q {
                 "zeta" => val(o.zeta, notes),
                 "omega_n" => val(o.wn_rad_s, notes),
@@ -187,7 +211,7 @@ fn quantity_value(mode: &str, name: &str, v: &ModeValues) -> QValue {
         }
         ("phugoid", q) => {
             let split = v.phugoid.is_none() && v.phugoid_real.is_some();
-            match (q, osc_or_real(v.phugoid, v.phugoid_real, "phugoid")) {
+            match (q, osc.phugoid(v)) {
                 ("zeta", Ok((o, n))) => val(o.zeta, n),
                 ("zeta", Err(QValue::Fail(msg))) => QValue::Missing(format!(
                     "{msg}; a damping ratio is not defined, the phugoid is graded on its time to double"
@@ -434,6 +458,7 @@ fn evaluate(
     req: &Requirement,
     class: AircraftClass,
     values: &ModeValues,
+    osc: &Oscillations,
 ) -> Entry {
     let info = req.quantity_info();
     let symbol = info.map(|q| q.symbol).unwrap_or(req.quantity.as_str());
@@ -464,7 +489,7 @@ fn evaluate(
         status: req.status.clone(),
         notes: Vec::new(),
     };
-    let q = quantity_value(&req.mode, &req.quantity, values);
+    let q = quantity_value(&req.mode, &req.quantity, values, osc);
 
     if req.forbidden {
         match q {
@@ -516,7 +541,7 @@ fn evaluate(
     if let Some(w) = &req.waiver
         && level > 1
         && w.classes.contains(&class.effective())
-        && let QValue::Value(wv, _) = quantity_value(&req.mode, &w.quantity, values)
+        && let QValue::Value(wv, _) = quantity_value(&req.mode, &w.quantity, values, osc)
         && wv >= w.min
     {
         entry.level = Some(1);
@@ -596,10 +621,11 @@ pub fn assess_phase(
     phase: Option<FlightPhase>,
     values: &ModeValues,
 ) -> Assessment {
+    let osc = Oscillations::default();
     let entries: Vec<Entry> = criteria
         .applicable(class, category, phase)
         .into_iter()
-        .map(|r| evaluate(criteria, r, class, values))
+        .map(|r| evaluate(criteria, r, class, values, &osc))
         .collect();
 
     let mut modes: Vec<String> = MODE_ORDER.iter().map(|s| s.to_string()).collect();
@@ -679,11 +705,12 @@ pub fn margins_to_level(
     values: &ModeValues,
     level: u8,
 ) -> Vec<LevelMargin> {
+    let osc = Oscillations::default();
     criteria
         .applicable(class, category, phase)
         .into_iter()
         .map(|req| {
-            let (margin_ratio, reason) = margin_to_level(criteria, req, class, values, level);
+            let (margin_ratio, reason) = margin_to_level(criteria, req, class, values, level, &osc);
             LevelMargin {
                 id: req.id.clone(),
                 mode: req.mode.clone(),
@@ -700,8 +727,9 @@ fn margin_to_level(
     class: AircraftClass,
     values: &ModeValues,
     level: u8,
+    osc: &Oscillations,
 ) -> (Option<f64>, Option<String>) {
-    let q = quantity_value(&req.mode, &req.quantity, values);
+    let q = quantity_value(&req.mode, &req.quantity, values, osc);
     if req.forbidden {
         return match q {
             QValue::Value(..) => (
@@ -737,7 +765,7 @@ fn margin_to_level(
         .fold(f64::INFINITY, f64::min);
     if let Some(w) = &req.waiver
         && w.classes.contains(&class.effective())
-        && let QValue::Value(wv, _) = quantity_value(&req.mode, &w.quantity, values)
+        && let QValue::Value(wv, _) = quantity_value(&req.mode, &w.quantity, values, osc)
     {
         let s = if w.min != 0.0 { w.min.abs() } else { 1.0 };
         m = m.max((wv - w.min) / s);
