@@ -281,6 +281,17 @@ pub const LANES: usize = 16;
 /// The dual number the model's exact Jacobian is taken with.
 pub type Tangent = Dual<LANES>;
 
+/// Lanes of [`Narrow`]: one per trim unknown (at most eight), for the trim's
+/// Levenberg–Marquardt Jacobian, which needs the derivatives along the unknowns only.
+pub const NARROW_LANES: usize = 8;
+
+/// A dual number with a lane per direction of the caller's choosing (the trim's
+/// unknowns), half a [`Tangent`]'s width: a steady pass costs less on it. Its kinks are
+/// recorded by direction ([`take_kinks`]: bit i for lane i) without their keys (the
+/// record of keys is then incomplete); callers take its record apart
+/// ([`take_record`], [`merge_record`]).
+pub type Narrow = Dual<NARROW_LANES>;
+
 /// Lanes past a [`Tangent`]'s in a [`Wide`] dual number: one per acceleration an FCS
 /// reads (pilot load factors and the like), fed to the model as an input of its own, so
 /// that one pass gives the derivatives with respect to the accelerations as well as to
@@ -579,10 +590,11 @@ impl<const N: usize> Dual<N> {
         Dual { v, d }
     }
     /// The lanes (bit i for lane i) along which `self` moves, for a [`Tangent`]'s width
-    /// (0 for other widths: the kink and jump records are [`Tangent`] lanes).
+    /// and a [`Narrow`] one (0 for other widths: the kink and jump records are
+    /// [`Tangent`] lanes, or a [`Narrow`] evaluation's directions).
     fn moving_lanes(&self) -> u32 {
         let mut m = 0u32;
-        if N >= LANES {
+        if N >= LANES || N == NARROW_LANES {
             for (i, d) in self.d.iter().enumerate().take(LANES) {
                 if *d != 0.0 {
                     m |= 1 << i;
@@ -900,7 +912,12 @@ impl<const N: usize> Scalar for Dual<N> {
         let m = self.moving_lanes();
         if m != 0 {
             KINKS.with(|c| c.set(c.get() | m));
-            record_kink_key(&self.d[..LANES]);
+            if N >= LANES {
+                record_kink_key(&self.d[..LANES]);
+            } else {
+                // (a Narrow number's lanes are no Tangent's: the keys are not kept)
+                KINK_KEYS.with(|c| c.borrow_mut().complete = false);
+            }
         }
     }
     fn mark_kink_linear(self) {

@@ -575,6 +575,46 @@ pub fn one_sided_derivatives(
     Some(OneSidedDerivatives { xdot, aero, jumps })
 }
 
+/// ẋ at a state and controls whose tangents are the caller's directions (one lane each of
+/// [`crate::dual::Narrow`]: `xs` the state's, `du` the elevator, aileron, rudder and
+/// common throttle commands', their values `u`'s), no gust, α̇ = β̇ = 0, in one steady
+/// pass of the model ([`FlightModel::evaluate_narrow`], the load that holds `xs` steady
+/// fed to an FCS that reads accelerations): ẋ with its directional derivatives, the
+/// total body force (N), and the directions (bit i for lane i) that met a kink or a jump
+/// exactly at the point (the thread's kink record is left as it was). `None` when the
+/// model has no such pass (the caller takes [`jacobian`]).
+pub fn steady_directions(
+    ctx: &Context,
+    ws: &mut Workspace,
+    xs: &[crate::dual::Narrow; N_STATES],
+    u: &Controls,
+    du: &[crate::dual::Narrow; 4],
+) -> Option<(
+    [crate::dual::Narrow; N_STATES],
+    [crate::dual::Narrow; 3],
+    u32,
+)> {
+    use crate::dual::Narrow;
+    let s = AirState {
+        altitude: xs[idx::H],
+        uvw: [xs[idx::U], xs[idx::V], xs[idx::W]],
+        pqr: [xs[idx::P], xs[idx::Q], xs[idx::R]],
+        alpha_dot: Narrow::cst(0.0),
+        beta_dot: Narrow::cst(0.0),
+        euler: [xs[idx::PHI], xs[idx::THETA], xs[idx::PSI]],
+        air: atmosphere::isa_s(xs[idx::H]),
+    };
+    let load = steady_load_s(&ctx.body, ctx.gravity, xs);
+    let before = crate::dual::take_record();
+    let ev = ctx.model.evaluate_narrow(ws, &s, u, du, &load);
+    let kinked = crate::dual::take_kinks();
+    crate::dual::take_jumps();
+    crate::dual::merge_record(before);
+    let ev = ev?;
+    let (f, m) = (ev.force(), ev.moment());
+    Some((rigid_body_s(&ctx.body, ctx.gravity, xs, f, m), f, kinked))
+}
+
 /// The exact Jacobian of ẋ at state `x` and controls `u` (no gust, α̇ = β̇ = 0): one
 /// evaluation of the model on dual numbers ([`crate::dual::Tangent`], one lane per
 /// air-state scalar and control), the atmosphere's altitude derivative

@@ -650,3 +650,48 @@ fn an_input_overwritten_from_an_acceleration_reruns_its_readers() {
         );
     }
 }
+
+/// The linearisation at a trim starts from the trim's own Jacobian and acceleration fixed
+/// point (`TrimJacobian::fixed_point_at`, `Workspace::adopt_fixed_point`): the one-sided
+/// columns' evaluation at the trim then does not solve the fixed point again. The result
+/// must be what a linearisation that computes everything itself gives, to the bit (the
+/// trim handed over without them).
+#[test]
+#[cfg_attr(
+    fq_no_jsbsim,
+    ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
+)]
+fn the_trims_fixed_point_handed_to_the_linearisation_changes_nothing() {
+    let Some(root) = common::jsbsim_root_or_skip("accel_fixed_point") else {
+        return;
+    };
+    for (what, alt, speed) in fixed_point_cases() {
+        let ac = Aircraft::load(&root.join(format!("aircraft/{what}/{what}.xml"))).unwrap();
+        let ctx = common::jsbsim_context(&ac);
+        let t = trim(&ctx, TrimSpec::level(alt, speed)).unwrap();
+        assert!(t.converged(), "{what}: {}", t.diagnostics());
+        assert!(
+            t.exact
+                .as_ref()
+                .and_then(|j| j.fixed_point_at(&ctx, &t.state, &t.controls))
+                .is_some(),
+            "{what}: the trim kept no fixed point to hand over"
+        );
+        let opt = fq::linearise::Options::default();
+        let handed = fq::linearise::linearise(&ctx, &t, &opt).unwrap();
+        let mut alone = t.clone();
+        alone.exact = None;
+        let own = fq::linearise::linearise(&ctx, &alone, &opt).unwrap();
+        assert_eq!(handed.full.a, own.full.a, "{what}: A");
+        assert_eq!(handed.full.b, own.full.b, "{what}: B");
+        assert_eq!(handed.e, own.e, "{what}: E");
+        assert_eq!(
+            handed.full.a_error, own.full.a_error,
+            "{what}: A's error estimate"
+        );
+        assert_eq!(
+            handed.sideslip_aero_slopes, own.sideslip_aero_slopes,
+            "{what}: slopes"
+        );
+    }
+}

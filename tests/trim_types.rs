@@ -411,3 +411,82 @@ fn the_f16_trims_exactly_symmetric_and_the_c172x_does_not() {
         "c172x: torque needs rudder"
     );
 }
+
+/// The trim's Levenberg–Marquardt columns from one steady pass with a lane per unknown
+/// (`Problem::jacobian_directions`) against the same columns chained from the model's
+/// sixteen-lane Jacobian (`Problem::jacobian_exact_kinked`): the same derivatives,
+/// rounded differently (a forward-mode pass along each unknown's direction, against the
+/// Jacobian's lanes summed along it). Measured worst 5.1e-16 of a column's largest
+/// residual derivative (f16, c172x, 737, box wing; at the first guess and at the trim).
+const DIRECTIONS_AGREE: f64 = 2e-15;
+
+fn assert_directions_agree(name: &str, ac: &Aircraft, spec: TrimSpec) {
+    let ctx = Context::new(ac).unwrap();
+    let t = trim(&ctx, spec.clone()).unwrap();
+    check(name, "level", &t);
+    let p = fq::trim::Problem::new(&ctx, spec).unwrap();
+    let solved: Vec<f64> = t.variables.iter().map(|v| v.value).collect();
+    for (at, z) in [
+        ("first guess", p.initial_guess(3f64.to_radians(), 0.6)),
+        ("trim", solved),
+    ] {
+        let mut ws = ac.workspace();
+        // the solver's setting (an FCS that reads accelerations reads the steady load's)
+        ws.steady = true;
+        let (dir, dir_kinked) = p
+            .jacobian_directions(&mut ws, &z)
+            .unwrap_or_else(|| panic!("{name} {at}: no pass with a lane per unknown"));
+        let (chain, chain_kinked) = p.jacobian_exact_kinked(&mut ws, &z).unwrap();
+        let mut worst: f64 = 0.0;
+        for (k, (a, b)) in dir.iter().zip(&chain).enumerate() {
+            let size = b.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-300);
+            for (x, y) in a.iter().zip(b) {
+                worst = worst.max((x - y).abs() / size);
+            }
+            // a direction that meets a kink moves a kinked lane of the chained Jacobian
+            assert!(
+                !dir_kinked[k] || chain_kinked[k],
+                "{name} {at}: unknown {k} kinked by direction only"
+            );
+        }
+        assert!(
+            worst < DIRECTIONS_AGREE,
+            "{name} {at}: columns differ by {worst:e}"
+        );
+        println!(
+            "{name} {at}: worst {worst:.1e}, kinked {dir_kinked:?} (chained {chain_kinked:?})"
+        );
+    }
+}
+
+#[test]
+fn the_trim_columns_by_direction_are_the_chained_ones() {
+    let bw = Aircraft::load(&common::repo("data/boxwing.xml")).unwrap();
+    assert_directions_agree(
+        "boxwing",
+        &bw,
+        TrimSpec::level(12_880.0, SpeedSpec::Mach(0.76)),
+    );
+}
+
+#[test]
+#[cfg_attr(
+    fq_no_jsbsim,
+    ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
+)]
+fn the_trim_columns_by_direction_are_the_chained_ones_on_jsbsim_aircraft() {
+    let Some(root) = common::jsbsim_root_or_skip("trim_types") else {
+        return;
+    };
+    for (n, spec) in [
+        ("f16", TrimSpec::level(20_000.0 * FT, SpeedSpec::Mach(0.7))),
+        (
+            "c172x",
+            TrimSpec::level(5000.0 * FT, SpeedSpec::Tas(185.0 * FT)),
+        ),
+        ("737", TrimSpec::level(30_000.0 * FT, SpeedSpec::Mach(0.78))),
+    ] {
+        let ac = Aircraft::load(&root.join(format!("aircraft/{n}/{n}.xml"))).unwrap();
+        assert_directions_agree(n, &ac, spec);
+    }
+}

@@ -404,6 +404,15 @@ pub fn linearise(ctx: &Context, trim: &TrimPoint, opt: &Options) -> crate::Resul
         None => {
             // the trim ended with this very evaluation (same model, state and controls)
             let pre = trim.exact.as_ref().and_then(|j| j.model_at(ctx, &x0, c0));
+            // and its acceleration fixed point there: the one-sided columns' evaluation
+            // at the trim does not solve it again
+            if let Some(seed) = trim
+                .exact
+                .as_ref()
+                .and_then(|j| j.fixed_point_at(ctx, &x0, c0))
+            {
+                ev.ws.adopt_fixed_point(seed);
+            }
             rigid_columns(&mut ev, &x0, c0, &hx, &hu, s, pre)
         }
     };

@@ -1116,6 +1116,48 @@ impl Compiled {
         settled.then_some(ev)
     }
 
+    /// One steady pass on [`crate::dual::Narrow`] numbers (see
+    /// [`crate::model::FlightModel::evaluate_narrow`]): the accelerations an FCS reads
+    /// are those of `load`, as [`Compiled::evaluate_dual`] takes them in a steady
+    /// workspace. `None` with the FCS filters on, or where the model reads accelerations
+    /// and the workspace is not steady (or its passes carry values: no steady pass).
+    pub fn evaluate_narrow(
+        &self,
+        ws: &mut Workspace,
+        s: &AirState<crate::dual::Narrow>,
+        c: &Controls,
+        ctl: &[crate::dual::Narrow; 4],
+        load: &super::NarrowLoad,
+    ) -> Option<Evaluation<crate::dual::Narrow>> {
+        use crate::dual::Narrow;
+        // (the steady pass: what `steady_load` allows)
+        let steady = ws.steady && !self.back_reads;
+        if ws.fcs_on || (self.reads_accel && !steady) {
+            return None;
+        }
+        let ctl = Ctl {
+            base: c,
+            elevator: ctl[0],
+            aileron: ctl[1],
+            rudder: ctl[2],
+            throttle_d: ctl[3],
+        };
+        let mut values = std::mem::take(&mut ws.nvalues);
+        let mut stack = std::mem::take(&mut ws.nstack);
+        self.start(&mut values);
+        let k = self.kin(s);
+        let mut sc = Scratch::dual(ws, &mut values, &mut stack, None);
+        let acc = if self.reads_accel {
+            self.accelerations_of(load.0, load.1, s, sc.earth_rate)
+        } else {
+            [Narrow::cst(0.0); 9]
+        };
+        let ev = self.evaluate_once(&mut sc, s, &ctl, &k, &acc, false);
+        ws.nvalues = values;
+        ws.nstack = stack;
+        Some(ev)
+    }
+
     /// [`Compiled::evaluate_dual`]'s derivative at the acceleration fixed point in one
     /// pass: the accelerations the program reads are fed at their converged values
     /// `acc_f` on lanes of their own ([`crate::dual::Wide`]), so that the pass gives the

@@ -57,6 +57,24 @@ pub trait FlightModel: Send + Sync + std::fmt::Debug {
     ) -> Option<Evaluation<Tangent>> {
         None
     }
+    /// A steady evaluation on [`crate::dual::Narrow`] numbers, whose lanes are the
+    /// caller's directions: those of the air state `s`, of the elevator, aileron, rudder
+    /// and common throttle commands (`ctl`, their values `c`'s) and of the load that
+    /// holds the state steady (`load`, which an FCS that reads accelerations reads, as
+    /// with [`Workspace::steady`]). The trim's Levenberg–Marquardt Jacobian, one lane per
+    /// unknown, at less cost than [`FlightModel::evaluate_dual`]'s sixteen. `None` (the
+    /// default) when the model has no such evaluation or the workspace is not steady
+    /// where the model reads accelerations: the caller then takes the full Jacobian.
+    fn evaluate_narrow(
+        &self,
+        _ws: &mut Workspace,
+        _s: &AirState<crate::dual::Narrow>,
+        _c: &Controls,
+        _ctl: &[crate::dual::Narrow; 4],
+        _load: &super::NarrowLoad,
+    ) -> Option<Evaluation<crate::dual::Narrow>> {
+        None
+    }
     /// A named model quantity after the last evaluate (in the units its name says),
     /// for reports and trim diagnostics; `None` if the model has no such quantity.
     fn property(&self, _ws: &Workspace, _name: &str) -> Option<f64> {
@@ -129,6 +147,16 @@ impl FlightModel for super::Aircraft {
         c: &Controls,
     ) -> Option<Evaluation<Tangent>> {
         super::Aircraft::evaluate_dual(self, ws, s, c)
+    }
+    fn evaluate_narrow(
+        &self,
+        ws: &mut Workspace,
+        s: &AirState<crate::dual::Narrow>,
+        c: &Controls,
+        ctl: &[crate::dual::Narrow; 4],
+        load: &super::NarrowLoad,
+    ) -> Option<Evaluation<crate::dual::Narrow>> {
+        super::Aircraft::evaluate_narrow(self, ws, s, c, ctl, load)
     }
     fn property(&self, ws: &Workspace, name: &str) -> Option<f64> {
         super::Aircraft::property(self, ws, name)

@@ -302,6 +302,10 @@ pub struct SteadyLoad {
     pub moment: [crate::dual::Tangent; 3],
 }
 
+/// The force (N) and moment (N·m) that hold a state steady ([`SteadyLoad`]) on
+/// [`crate::dual::Narrow`] numbers, for [`FlightModel::evaluate_narrow`].
+pub type NarrowLoad = ([crate::dual::Narrow; 3], [crate::dual::Narrow; 3]);
+
 /// Scratch space for evaluations (the property value array).
 #[derive(Debug, Clone, Default)]
 pub struct Workspace {
@@ -369,6 +373,9 @@ pub struct Workspace {
     /// acceleration fixed point.
     wvalues: Vec<crate::dual::Wide>,
     wstack: Vec<crate::dual::Wide>,
+    /// The same for [`Aircraft::evaluate_narrow`].
+    nvalues: Vec<crate::dual::Narrow>,
+    nstack: Vec<crate::dual::Narrow>,
     /// The last evaluation, when it solved the fixed point of an FCS that reads
     /// accelerations: an evaluation of the same inputs gives it again without the passes
     /// (valid while [`Workspace::values`] hold its passes; every evaluation replaces it).
@@ -377,7 +384,37 @@ pub struct Workspace {
     dual_passes: usize,
 }
 
+/// The last acceleration fixed point a workspace solved, with the property values its
+/// passes left ([`Workspace::fixed_point_seed`]). Adopted by another workspace of the
+/// same model ([`Workspace::adopt_fixed_point`]), an evaluation of the same inputs there
+/// gives that result again, bit for bit, without the passes (the memo's key holds every
+/// input, the model's generation included): the linearisation at a trim starts from the
+/// trim's last fixed point (the f16's g-load loop, five passes).
+#[derive(Debug, Clone)]
+pub struct FixedPointSeed {
+    memo: compiled::FixedPointMemo,
+    values: Vec<f64>,
+}
+
 impl Workspace {
+    /// The fixed point of this workspace's last evaluation, when it solved one (a model
+    /// whose FCS reads accelerations, off [`Workspace::steady`]); `None` otherwise.
+    pub fn fixed_point_seed(&self) -> Option<FixedPointSeed> {
+        self.fixed_point_memo.as_ref().map(|m| FixedPointSeed {
+            memo: (**m).clone(),
+            values: self.values.clone(),
+        })
+    }
+
+    /// Take `seed` ([`Workspace::fixed_point_seed`] of a workspace of the same model) as
+    /// this workspace's last evaluation; ignored when the model's property count differs.
+    pub fn adopt_fixed_point(&mut self, seed: &FixedPointSeed) {
+        if seed.values.len() == self.values.len() {
+            self.values.copy_from_slice(&seed.values);
+            self.fixed_point_memo = Some(Box::new(seed.memo.clone()));
+        }
+    }
+
     /// How many passes of the model on dual numbers the last [`Aircraft::evaluate_dual`]
     /// in this workspace made: one, unless it differentiated an acceleration fixed point
     /// by iterating ([`Workspace::iterate_tangent`], or where the one implicit pass
@@ -433,6 +470,8 @@ impl Aircraft {
             dstack: Vec::new(),
             wvalues: Vec::new(),
             wstack: Vec::new(),
+            nvalues: Vec::new(),
+            nstack: Vec::new(),
             fixed_point_memo: None,
             dual_passes: 0,
         }
@@ -556,6 +595,18 @@ impl Aircraft {
         c: &Controls,
     ) -> Option<Evaluation<crate::dual::Tangent>> {
         self.model.evaluate_dual(ws, s, c)
+    }
+    /// A steady evaluation on [`crate::dual::Narrow`] numbers
+    /// ([`FlightModel::evaluate_narrow`]).
+    pub fn evaluate_narrow(
+        &self,
+        ws: &mut Workspace,
+        s: &AirState<crate::dual::Narrow>,
+        c: &Controls,
+        ctl: &[crate::dual::Narrow; 4],
+        load: &NarrowLoad,
+    ) -> Option<Evaluation<crate::dual::Narrow>> {
+        self.model.evaluate_narrow(ws, s, c, ctl, load)
     }
     /// The value of a property (in the units its name says) after the last
     /// evaluate. Properties that do not affect forces and moments are only

@@ -279,6 +279,9 @@ pub struct TrimJacobian {
     /// ([`Problem::jacobian_exact`]).
     names: Vec<&'static str>,
     cols: Vec<[f64; 9]>,
+    /// The acceleration fixed point at the same state and controls, when the model
+    /// solves one ([`crate::model::Workspace::fixed_point_seed`]).
+    fixed_point: Option<crate::model::FixedPointSeed>,
 }
 
 fn model_id(ctx: &Context) -> usize {
@@ -304,6 +307,7 @@ impl TrimJacobian {
         controls: Controls,
         model: eom::Jacobian,
         cols: Vec<[f64; 9]>,
+        fixed_point: Option<crate::model::FixedPointSeed>,
     ) -> TrimJacobian {
         TrimJacobian {
             model_id: model_id(p.ctx),
@@ -314,6 +318,7 @@ impl TrimJacobian {
             model,
             names: p.vars.iter().map(|v| v.name_unit().0).collect(),
             cols,
+            fixed_point,
         }
     }
 
@@ -331,6 +336,17 @@ impl TrimJacobian {
             && same_state
             && self.controls == *c)
             .then_some(&self.model)
+    }
+
+    /// The acceleration fixed point the model solved at this state and controls, on the
+    /// same conditions as [`TrimJacobian::model_at`].
+    pub fn fixed_point_at(
+        &self,
+        ctx: &Context,
+        x: &StateVec,
+        c: &Controls,
+    ) -> Option<&crate::model::FixedPointSeed> {
+        self.model_at(ctx, x, c).and(self.fixed_point.as_ref())
     }
 
     /// The unknowns' SI residual columns, if `p` has the same unknowns in the same order.
@@ -833,6 +849,94 @@ impl<'a> Problem<'a> {
     ) -> Option<(Vec<[f64; 9]>, Vec<bool>)> {
         self.jacobian_exact_parts(ws, z)
             .map(|(cols, kinked, _)| (cols, kinked))
+    }
+
+    /// [`Problem::jacobian_exact_kinked`] from one steady pass with a lane per unknown
+    /// ([`eom::steady_directions`], at most [`crate::dual::NARROW_LANES`] unknowns): each
+    /// lane carries the state's and controls' derivatives with respect to its unknown, so
+    /// the pass gives the residuals' columns directly, where the model's Jacobian takes
+    /// sixteen lanes and a chain. An unknown's column is kinked when its own direction met
+    /// a kink at `z` (a key that moves along it; the chained Jacobian flags every unknown
+    /// that moves a kinked state lane, a superset). `None` when the model has no such pass
+    /// (or there are more unknowns than lanes): the caller takes
+    /// [`Problem::jacobian_exact_kinked`].
+    pub fn jacobian_directions(
+        &self,
+        ws: &mut crate::model::Workspace,
+        z: &[f64],
+    ) -> Option<(Vec<[f64; 9]>, Vec<bool>)> {
+        use crate::dual::{NARROW_LANES, Narrow};
+        if z.len() > NARROW_LANES {
+            return None;
+        }
+        let (x, c) = self.assemble(z);
+        let zd: Vec<Narrow> = z
+            .iter()
+            .enumerate()
+            .map(|(k, &v)| Narrow::var(v, k))
+            .collect();
+        let mut xs = self.state_s(&zd);
+        // the values the f64 evaluations see, bit for bit (the positions have no lanes)
+        for (a, b) in xs.iter_mut().zip(x.iter()) {
+            a.v = *b;
+        }
+        let lane_of = |want: fn(&Var) -> bool| {
+            let mut t = Narrow::cst(0.0);
+            for (k, v) in self.vars.iter().enumerate() {
+                if want(v) {
+                    t.d[k] = 1.0;
+                }
+            }
+            t
+        };
+        let du = [
+            Narrow {
+                v: c.elevator,
+                ..lane_of(|v| matches!(v, Var::Elevator))
+            },
+            Narrow {
+                v: c.aileron,
+                ..lane_of(|v| matches!(v, Var::Aileron))
+            },
+            Narrow {
+                v: c.rudder,
+                ..lane_of(|v| matches!(v, Var::Rudder))
+            },
+            lane_of(|v| matches!(v, Var::Throttle)),
+        ];
+        let (xd, f, kinked) = eom::steady_directions(self.ctx, ws, &xs, &c, &du)?;
+        let vt = (x[idx::U].powi(2) + x[idx::V].powi(2) + x[idx::W].powi(2)).sqrt();
+        let hdot = xd[idx::H].v;
+        let m = self.ctx.body.mass;
+        let ratio = hdot / vt;
+        let cols = (0..z.len())
+            .map(|k| {
+                let d = |i: usize| xd[i].d[k];
+                // γ = asin(ḣ/V): dγ = (dḣ/V − ḣ·dV/V²)/√(1 − (ḣ/V)²)
+                let dvt = (x[idx::U] * xs[idx::U].d[k]
+                    + x[idx::V] * xs[idx::V].d[k]
+                    + x[idx::W] * xs[idx::W].d[k])
+                    / vt;
+                let dgamma = if ratio.abs() < 1.0 {
+                    (d(idx::H) / vt - hdot * dvt / (vt * vt)) / (1.0 - ratio * ratio).sqrt()
+                } else {
+                    0.0
+                };
+                [
+                    d(idx::U),
+                    d(idx::V),
+                    d(idx::W),
+                    d(idx::P),
+                    d(idx::Q),
+                    d(idx::R),
+                    dgamma,
+                    f[1].d[k] / m,
+                    d(idx::PSI),
+                ]
+            })
+            .collect();
+        let kinked = (0..z.len()).map(|k| kinked & (1 << k) != 0).collect();
+        Some((cols, kinked))
     }
 
     /// [`Problem::jacobian_exact_kinked`] and the model's Jacobian it was chained from

@@ -110,7 +110,9 @@ fn jacobian_kinked(
     let mut by_fd = vec![true; n];
     let mut kinks = vec![false; n];
     if mode != JacMode::Fd
-        && let Some((cols, kinked)) = p.jacobian_exact_kinked(ws, z)
+        && let Some((cols, kinked)) = p
+            .jacobian_directions(ws, z)
+            .or_else(|| p.jacobian_exact_kinked(ws, z))
     {
         let exact = scaled(&cols, eqs, sc);
         if exact.iter().all(|v| v.is_finite()) {
@@ -800,8 +802,10 @@ fn finish(
     let cond = match parts {
         Some((j, cols, model)) => {
             let (x, c) = p.assemble(&z);
+            // (the Jacobian's evaluation at z solved the fixed point, if the model has one)
+            let seed = ws.fixed_point_seed();
             exact = Some(std::sync::Arc::new(super::TrimJacobian::new(
-                p, x, c, model, cols,
+                p, x, c, model, cols, seed,
             )));
             Some(j)
         }
