@@ -21,7 +21,7 @@ pub struct Eigen {
 /// group: exactly the eigenpairs of the whole, at a fraction of the cost (faer's 8 × 8
 /// decomposition takes about 19 µs, two 4 × 4 ones about 8 µs). Within a group, states
 /// that drive the others one way only (block triangular) are decomposed block by block
-/// too ([`one_way`]).
+/// too (`one_way`).
 pub fn eigen(a: &DMatrix<f64>) -> crate::Result<Eigen> {
     let n = a.nrows();
     if n == 0 {

@@ -501,7 +501,7 @@ fn endgame(
     ws: &mut crate::model::Workspace,
     (j, zj, rj, kinked): (&DMatrix<f64>, &[f64], &DVector<f64>, &[bool]),
     (cols, rows, sym): (&[usize], &[usize], Option<&Lateral>),
-    z: &mut Vec<f64>,
+    z: &mut [f64],
     r: &mut DVector<f64>,
     cost: &mut f64,
     it: &mut usize,
@@ -517,22 +517,44 @@ fn endgame(
     } else {
         j.select_rows(rows).select_columns(cols)
     };
-    let broyden = |jb: &mut DMatrix<f64>, dz: &DVector<f64>, dr: &DVector<f64>| {
+    // (the steps' vectors kept from step to step: the same operations as the expressions
+    // `dr − jb·dz`, `miss·(dzᵀ/|dz|²)` and `lu.solve(−r)`, without their allocations)
+    let mut jdz = DVector::zeros(rows.len());
+    let mut broyden = |jb: &mut DMatrix<f64>, dz: &DVector<f64>, dr: &mut DVector<f64>| {
         let dd = dz.norm_squared();
         if dd > 0.0 && dd.is_finite() {
-            let miss = dr - &*jb * dz;
-            *jb += miss * (dz.transpose() / dd);
+            jdz.gemv(1.0, &*jb, dz, 0.0);
+            *dr -= &jdz;
+            for (c, &d) in dz.iter().enumerate() {
+                let w = d / dd;
+                for (x, &m) in jb.column_mut(c).iter_mut().zip(dr.iter()) {
+                    *x += m * w;
+                }
+            }
         }
     };
-    let on_rows = |v: &DVector<f64>| DVector::from_iterator(rows.len(), rows.iter().map(|&i| v[i]));
+    let rows_of = |out: &mut DVector<f64>, v: &DVector<f64>, less: Option<&DVector<f64>>| {
+        for (o, &i) in out.iter_mut().zip(rows) {
+            *o = match less {
+                Some(l) => v[i] - l[i],
+                None => v[i],
+            };
+        }
+    };
+    let mut dr = DVector::zeros(rows.len());
     let dz0 = DVector::from_iterator(cols.len(), cols.iter().map(|&k| z[k] - zj[k]));
-    broyden(&mut jb, &dz0, &on_rows(&(&*r - rj)));
+    rows_of(&mut dr, r, Some(rj));
+    broyden(&mut jb, &dz0, &mut dr);
     let mut kept = false;
+    let mut step = DVector::zeros(rows.len());
+    let mut zn = z.to_vec();
     while r.amax() >= CHORD_MARGIN * opt.tolerance && *it < opt.max_iterations {
-        let Some(step) = jb.clone().lu().solve(&(-on_rows(r))) else {
+        rows_of(&mut step, r, None);
+        step.neg_mut();
+        if !jb.clone().lu().solve_mut(&mut step) {
             break;
-        };
-        let mut zn = z.clone();
+        }
+        zn.copy_from_slice(z);
         for (&k, s) in cols.iter().zip(step.iter()) {
             zn[k] += s;
         }
@@ -566,12 +588,12 @@ fn endgame(
             break;
         }
         *it += 1;
-        let dr = on_rows(&(&rn - &*r));
-        *z = zn;
+        rows_of(&mut dr, &rn, Some(r));
+        z.copy_from_slice(&zn);
         *r = rn;
         *cost = cn;
         kept = true;
-        broyden(&mut jb, &step, &dr);
+        broyden(&mut jb, &step, &mut dr);
     }
     kept
 }
