@@ -535,15 +535,11 @@ pub fn one_sided_derivatives(
         t
     };
     let xs: [Tangent; N_STATES] = std::array::from_fn(|k| lanes(x[k], &|d| d.dx[k]));
-    let s = AirState {
-        altitude: xs[idx::H],
-        uvw: [xs[idx::U], xs[idx::V], xs[idx::W]],
-        pqr: [xs[idx::P], xs[idx::Q], xs[idx::R]],
-        alpha_dot: lanes(0.0, &|d| d.alpha_dot),
-        beta_dot: lanes(0.0, &|d| d.beta_dot),
-        euler: [xs[idx::PHI], xs[idx::THETA], xs[idx::PSI]],
-        air: atmosphere::isa_s(xs[idx::H]),
-    };
+    let s = air_state_s(
+        &xs,
+        lanes(0.0, &|d| d.alpha_dot),
+        lanes(0.0, &|d| d.beta_dot),
+    );
     put_steady_load(ctx, ws, &xs, |t| t);
     ws.control_tangents = Some(std::array::from_fn(|i| lanes(0.0, &|d| d.du[i])));
     // this evaluation's kinks are its own business: the record is left as it was
@@ -575,6 +571,20 @@ pub fn one_sided_derivatives(
     Some(OneSidedDerivatives { xdot, aero, jumps })
 }
 
+/// The air state of state `xs` (no gust, no wind) with α̇ and β̇ given, the atmosphere
+/// at its altitude with the altitude's tangent ([`atmosphere::isa_s`]).
+fn air_state_s<S: Scalar>(xs: &[S; N_STATES], alpha_dot: S, beta_dot: S) -> AirState<S> {
+    AirState {
+        altitude: xs[idx::H],
+        uvw: [xs[idx::U], xs[idx::V], xs[idx::W]],
+        pqr: [xs[idx::P], xs[idx::Q], xs[idx::R]],
+        alpha_dot,
+        beta_dot,
+        euler: [xs[idx::PHI], xs[idx::THETA], xs[idx::PSI]],
+        air: atmosphere::isa_s(xs[idx::H]),
+    }
+}
+
 /// ẋ at a state and controls whose tangents are the caller's directions (one lane each of
 /// [`crate::dual::Narrow`]: `xs` the state's, `du` the elevator, aileron, rudder and
 /// common throttle commands', their values `u`'s), no gust, α̇ = β̇ = 0, in one steady
@@ -595,15 +605,7 @@ pub fn steady_directions(
     u32,
 )> {
     use crate::dual::Narrow;
-    let s = AirState {
-        altitude: xs[idx::H],
-        uvw: [xs[idx::U], xs[idx::V], xs[idx::W]],
-        pqr: [xs[idx::P], xs[idx::Q], xs[idx::R]],
-        alpha_dot: Narrow::cst(0.0),
-        beta_dot: Narrow::cst(0.0),
-        euler: [xs[idx::PHI], xs[idx::THETA], xs[idx::PSI]],
-        air: atmosphere::isa_s(xs[idx::H]),
-    };
+    let s = air_state_s(xs, Narrow::cst(0.0), Narrow::cst(0.0));
     let load = steady_load_s(&ctx.body, ctx.gravity, xs);
     let before = crate::dual::take_record();
     let ev = ctx.model.evaluate_narrow(ws, &s, u, du, &load);

@@ -353,11 +353,11 @@ mod tests {
     }
 
     /// Rounding of an eigenvalue of a 6 × 6 matrix of entries of order 1 to 10 by faer's
-    /// QR iteration (a few ulps of max|A| per root); the block and whole decompositions
-    /// differ by both roundings.
+    /// QR iteration; the block and whole decompositions differ by both roundings.
+    /// Measured 3.2e-13 (absolute, the test's matrix, whose roots are of order 1 to 10).
     const ROOTS_AGREE: f64 = 1e-12;
-    /// ‖A v − λ v‖ / ‖A‖ of a unit eigenvector, at rounding level.
-    const PAIR_RESIDUAL: f64 = 1e-14;
+    /// ‖A v − λ v‖ / ‖A‖ of a unit eigenvector, at rounding level: measured 2.5e-16.
+    const PAIR_RESIDUAL: f64 = 1e-15;
 
     /// A longitudinal block (states 0, 2, 4) driven by a lateral one (1, 3, 5) and not
     /// driving it back, in the f16's pattern (its roll rate into u̇, ẇ and q̇).
@@ -390,9 +390,15 @@ mod tests {
             "{}",
             worst_residual(&a, &e)
         );
+        let mut apart: f64 = 0.0;
         for (x, y) in sorted(e.values.clone()).iter().zip(sorted(whole.values)) {
-            assert!((x.0 - y.0).abs() < ROOTS_AGREE && (x.1 - y.1).abs() < ROOTS_AGREE);
+            apart = apart.max((x.0 - y.0).abs()).max((x.1 - y.1).abs());
         }
+        assert!(apart < ROOTS_AGREE, "{apart:e}");
+        println!(
+            "worst pair residual {:.1e}, roots apart {apart:.1e}",
+            worst_residual(&a, &e)
+        );
         // a longitudinal root's vector is exactly zero on the lateral states
         let lon_block = dense(&DMatrix::from_fn(3, 3, |i, j| a[(2 * i, 2 * j)])).unwrap();
         let mut longitudinal = 0;

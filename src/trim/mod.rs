@@ -905,34 +905,11 @@ impl<'a> Problem<'a> {
             lane_of(|v| matches!(v, Var::Throttle)),
         ];
         let (xd, f, kinked) = eom::steady_directions(self.ctx, ws, &xs, &c, &du)?;
-        let vt = (x[idx::U].powi(2) + x[idx::V].powi(2) + x[idx::W].powi(2)).sqrt();
         let hdot = xd[idx::H].v;
-        let m = self.ctx.body.mass;
-        let ratio = hdot / vt;
         let cols = (0..z.len())
             .map(|k| {
-                let d = |i: usize| xd[i].d[k];
-                // γ = asin(ḣ/V): dγ = (dḣ/V − ḣ·dV/V²)/√(1 − (ḣ/V)²)
-                let dvt = (x[idx::U] * xs[idx::U].d[k]
-                    + x[idx::V] * xs[idx::V].d[k]
-                    + x[idx::W] * xs[idx::W].d[k])
-                    / vt;
-                let dgamma = if ratio.abs() < 1.0 {
-                    (d(idx::H) / vt - hdot * dvt / (vt * vt)) / (1.0 - ratio * ratio).sqrt()
-                } else {
-                    0.0
-                };
-                [
-                    d(idx::U),
-                    d(idx::V),
-                    d(idx::W),
-                    d(idx::P),
-                    d(idx::Q),
-                    d(idx::R),
-                    dgamma,
-                    f[1].d[k] / m,
-                    d(idx::PSI),
-                ]
+                let dx = xs.map(|v| v.d[k]);
+                self.residual_column(&x, hdot, &dx, &xd.map(|v| v.d[k]), f[1].d[k])
             })
             .collect();
         let kinked = (0..z.len()).map(|k| kinked & (1 << k) != 0).collect();
@@ -955,9 +932,7 @@ impl<'a> Problem<'a> {
         let j = eom::jacobian(self.ctx, ws, &x, &c)?;
         let zd: Vec<Dz> = z.iter().enumerate().map(|(k, &v)| Dz::var(v, k)).collect();
         let xs = self.state_s(&zd);
-        let vt = (x[idx::U].powi(2) + x[idx::V].powi(2) + x[idx::W].powi(2)).sqrt();
         let hdot = j.f0[idx::H];
-        let m = self.ctx.body.mass;
         let mut cols = Vec::with_capacity(z.len());
         let mut kinked = Vec::with_capacity(z.len());
         // the lane of each state (x, y have none)
@@ -995,28 +970,43 @@ impl<'a> Problem<'a> {
             };
             let xdot: [f64; eom::N_STATES] = std::array::from_fn(|i| along(&j.dx[i], &j.du[i]));
             let dfy = along(&j.force_dx[1], &j.force_du[1]);
-            // γ = asin(ḣ/V): dγ = (dḣ/V − ḣ·dV/V²)/√(1 − (ḣ/V)²)
-            let dvt =
-                (x[idx::U] * dx[idx::U] + x[idx::V] * dx[idx::V] + x[idx::W] * dx[idx::W]) / vt;
-            let ratio = hdot / vt;
-            let dgamma = if ratio.abs() < 1.0 {
-                (xdot[idx::H] / vt - hdot * dvt / (vt * vt)) / (1.0 - ratio * ratio).sqrt()
-            } else {
-                0.0
-            };
-            cols.push([
-                xdot[idx::U],
-                xdot[idx::V],
-                xdot[idx::W],
-                xdot[idx::P],
-                xdot[idx::Q],
-                xdot[idx::R],
-                dgamma,
-                dfy / m,
-                xdot[idx::PSI],
-            ]);
+            cols.push(self.residual_column(&x, hdot, &dx, &xdot, dfy));
         }
         Some((cols, kinked, j))
+    }
+
+    /// One unknown's column of SI residual derivatives at state `x` (ḣ there `hdot`),
+    /// from the state's derivative `dx` and ẋ's `xdot` along it and the total body side
+    /// force's `dfy` (N): [`Problem::residuals_si`]' rows (u̇ v̇ ẇ ṗ q̇ ṙ, γ, the lateral
+    /// specific force, ψ̇).
+    fn residual_column(
+        &self,
+        x: &StateVec,
+        hdot: f64,
+        dx: &StateVec,
+        xdot: &StateVec,
+        dfy: f64,
+    ) -> [f64; 9] {
+        let vt = (x[idx::U].powi(2) + x[idx::V].powi(2) + x[idx::W].powi(2)).sqrt();
+        // γ = asin(ḣ/V): dγ = (dḣ/V − ḣ·dV/V²)/√(1 − (ḣ/V)²)
+        let dvt = (x[idx::U] * dx[idx::U] + x[idx::V] * dx[idx::V] + x[idx::W] * dx[idx::W]) / vt;
+        let ratio = hdot / vt;
+        let dgamma = if ratio.abs() < 1.0 {
+            (xdot[idx::H] / vt - hdot * dvt / (vt * vt)) / (1.0 - ratio * ratio).sqrt()
+        } else {
+            0.0
+        };
+        [
+            xdot[idx::U],
+            xdot[idx::V],
+            xdot[idx::W],
+            xdot[idx::P],
+            xdot[idx::Q],
+            xdot[idx::R],
+            dgamma,
+            dfy / self.ctx.body.mass,
+            xdot[idx::PSI],
+        ]
     }
 
     /// Scale factors that make the residuals dimensionless.
