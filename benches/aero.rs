@@ -3,7 +3,11 @@
 //! `eom::jacobian`, which adds the atmosphere's and the rigid body's derivatives), for the box wing
 //! (`data/boxwing.xml`) and for c172x and the 737 from the JSBSim package (`FQ_JSBSIM_ROOT`, or the `.venv` of
 //! `scripts/setup_venv.sh`), falling back to `tests/fixtures/models/tiny.xml`
-//! when the package is not there.
+//! when the package is not there. And the trim's Levenberg–Marquardt columns at a level
+//! trim (the box wing at 12 880 m, Mach 0.76; the JSBSim aircraft at 20 000 ft, Mach 0.7),
+//! both ways: one steady pass with a lane per unknown (`Problem::jacobian_directions`,
+//! what the trim takes) and chained from the model's 16-lane Jacobian
+//! (`Problem::jacobian_exact_kinked`), with the f16 added from the JSBSim package.
 //!
 //!     cargo bench --bench aero
 
@@ -26,7 +30,7 @@ fn bench(c: &mut Criterion) {
     )];
     match common::jsbsim_root() {
         Some(r) => {
-            for n in ["c172x", "737"] {
+            for n in ["c172x", "737", "f16"] {
                 models.push((n.to_string(), r.join(format!("aircraft/{n}/{n}.xml"))));
             }
         }
@@ -100,6 +104,26 @@ fn bench(c: &mut Criterion) {
             c.bench_function(&format!("jacobian {name}"), |b| {
                 b.iter(|| black_box(fq::eom::jacobian(&ctx, &mut ws, black_box(&x), &ctl)))
             });
+            let spec = if name == "boxwing" {
+                fq::trim::TrimSpec::level(12_880.0, fq::units::SpeedSpec::Mach(0.76))
+            } else {
+                fq::trim::TrimSpec::level(20_000.0 * fq::units::FT, fq::units::SpeedSpec::Mach(0.7))
+            };
+            if let (Ok(t), Ok(p)) = (
+                fq::trim::trim(&ctx, spec.clone()),
+                fq::trim::Problem::new(&ctx, spec),
+            ) {
+                let z: Vec<f64> = t.variables.iter().map(|v| v.value).collect();
+                let mut ws = ac.workspace();
+                // the solver's setting (an FCS that reads accelerations reads the steady load's)
+                ws.steady = true;
+                c.bench_function(&format!("trim columns by direction {name}"), |b| {
+                    b.iter(|| black_box(p.jacobian_directions(&mut ws, black_box(&z))))
+                });
+                c.bench_function(&format!("trim columns chained {name}"), |b| {
+                    b.iter(|| black_box(p.jacobian_exact_kinked(&mut ws, black_box(&z))))
+                });
+            }
         }
     }
 }

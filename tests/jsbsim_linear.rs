@@ -15,6 +15,9 @@
 //! FGLinearization evaluates α̇ one pass behind, so its lift-α̇ term drops out,
 //! data/published/README.md); phugoid [`TOL_PHUGOID`] and spiral [`TOL_SPIRAL`], which are
 //! more sensitive to JSBSim's fixed 1e-4 step and its round-earth gravity.
+//!
+//! Also here: the f16's roots from fq's block-by-block eigen-decomposition against faer's
+//! decomposition of the whole matrix ([`EIGEN_BLOCKS_AGREE`]).
 mod common;
 use fq::trim::trim;
 use fq::units::FT;
@@ -328,3 +331,53 @@ const HELD_TOL: f64 = 5e-4;
 /// and its phugoid moves by 6e-4 relative between the step h and h/2 (the fixture's
 /// `eigenvalues_half_step`), against 1e-5 at the other points.
 const HELD_TOL_C310_0: f64 = 5e-3;
+
+/// The f16's rigid-body roots from the block-by-block eigen-decomposition
+/// (`fq::modes::eigen::eigen`: at its symmetric trim the roll rate drives u̇, ẇ and q̇
+/// through the flaperons' mean slopes, and no longitudinal state drives a lateral one)
+/// against faer's decomposition of the whole 8 × 8 matrix, as fq took it before the
+/// blocks (README "Speed"): both are rounding of the same roots. Measured worst 4.1e-13
+/// relative to |λ| (the phugoid), at 20 000 ft, Mach 0.7.
+const EIGEN_BLOCKS_AGREE: f64 = 2e-12;
+
+#[test]
+#[cfg_attr(
+    fq_no_jsbsim,
+    ignore = "needs the jsbsim venv: scripts/setup_venv.sh, then touch build.rs"
+)]
+fn the_f16_roots_by_blocks_are_the_whole_matrix_roots() {
+    let Some(root) = common::jsbsim_root_or_skip("jsbsim_linear") else {
+        return;
+    };
+    let ac = fq::model::Aircraft::load(&root.join("aircraft/f16/f16.xml")).unwrap();
+    let ctx = fq::eom::Context::new(&ac).unwrap();
+    let spec = fq::trim::TrimSpec::level(20_000.0 * FT, fq::units::SpeedSpec::Mach(0.7));
+    let t = trim(&ctx, spec).unwrap();
+    assert!(t.converged(), "{}", t.diagnostics());
+    let lin = fq::linearise::linearise(&ctx, &t, &Default::default()).unwrap();
+    // u v w p q r φ θ, the states the modes are named from
+    let a = nalgebra::DMatrix::from_fn(8, 8, |i, j| lin.full.a[(i, j)]);
+    let blocks = fq::modes::eigen::eigen(&a).unwrap();
+    let whole = faer::Mat::<f64>::from_fn(8, 8, |i, j| a[(i, j)])
+        .eigenvalues()
+        .unwrap();
+    assert_eq!(blocks.values.len(), whole.len());
+    let mut worst: f64 = 0.0;
+    for &(re, im) in &blocks.values {
+        let nearest = whole
+            .iter()
+            .map(|w| (w.re - re).hypot(w.im - im))
+            .fold(f64::INFINITY, f64::min);
+        worst = worst.max(nearest / re.hypot(im));
+    }
+    println!("f16: roots by blocks and whole within {worst:.1e} of |λ|");
+    assert!(worst < EIGEN_BLOCKS_AGREE, "{worst:e}");
+    // the longitudinal roots' vectors are exactly zero on β, p, r and φ: the blocks were
+    // taken apart (the whole decomposition leaves 1e-15 there)
+    let longitudinal = blocks
+        .vectors
+        .iter()
+        .filter(|v| [1, 3, 5, 6].iter().all(|&i| v[i] == (0.0, 0.0)))
+        .count();
+    assert_eq!(longitudinal, 4, "the f16's A did not split into its blocks");
+}
